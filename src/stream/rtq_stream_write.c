@@ -277,6 +277,38 @@ static int inf_error(rtq_writer *w, long col)
                      rtq_header_column(w->h, (size_t)col), w->rows + 1, w->name);
 }
 
+/* Numeric rows of a text stream (a gap is "nan" there): as many rows per
+ * call of the formatter as the buffer holds, after one vector scan for
+ * infinities; the rows before an infinite value are written. */
+static int number_rows(rtq_writer *w, const double *rows, size_t nrows)
+{
+    size_t nc = w->ncols, room = nc * RTQ_NUMBER_BUFSIZE + 1;   /* per row */
+    int st;
+
+    while (nrows > 0) {
+        size_t k, good = 0;
+        long col = -1;
+        char *o;
+        if ((st = reserve(w, room)) != RTQ_SUCCESS)
+            return st;
+        k = (w->cap - w->len) / room;
+        k = k < nrows ? k : nrows;
+        if (rtq_any_inf(rows, k * nc))
+            for (; good < k && (col = find_inf(rows + good * nc, nc)) < 0; good++)
+                ;
+        else
+            good = k;
+        o = rtq_number_format_rows(rows, good, nc, w->sep, w->buf + w->len);
+        w->len = (size_t)(o - w->buf);
+        w->rows += good;
+        if (col >= 0)
+            return inf_error(w, col);
+        rows += good * nc;
+        nrows -= good;
+    }
+    return RTQ_SUCCESS;
+}
+
 /* One text row; text (may be NULL) replaces numeric cells. A gap is
  * "nan" in a stream and an empty cell in a CSV/TSV export. */
 static int text_row(rtq_writer *w, const double *row, const char *const *text)
@@ -284,6 +316,9 @@ static int text_row(rtq_writer *w, const double *row, const char *const *text)
     size_t j, need = w->ncols * (RTQ_NUMBER_BUFSIZE + 1) + 1;
     char *o;
     int st;
+
+    if (!text && !delimited(w))
+        return number_rows(w, row, 1);
 
     for (j = 0; j < w->ncols; j++) {
         if (text && text[j])
@@ -366,6 +401,8 @@ int rtq_writer_write(rtq_writer *w, const double *rows, size_t nrows)
         return write_error(w);
     if (w->enc == RTQ_BINARY)
         return binary_rows(w, rows, nrows);
+    if (w->enc == RTQ_TEXT)
+        return number_rows(w, rows, nrows);
     for (i = 0; i < nrows && !st; i++)
         st = text_row(w, rows + i * w->ncols, NULL);
     return st;

@@ -562,7 +562,7 @@ static int divisible_pow5(uint64_t v, int p)
 /* 2^p divides v (v != 0). */
 static int divisible_pow2(uint64_t v, int p)
 {
-    return p < 64 && __builtin_ctzll(v) >= p;
+    return (p < 64) & (__builtin_ctzll(v) >= p);   /* no branch: v is random */
 }
 
 /* The shortest decimal digits * 10^exp10 that read back as the finite
@@ -623,9 +623,8 @@ static struct shortest shortest(uint64_t bits)
         vm = mul_shift(mm, t, j);
         /* m * 5^i / 2^q is an integer iff 2^q | m */
         vr_tz = divisible_pow2(mv, q);
-        vm_tz = accept && divisible_pow2(mm, q);
-        if (!accept && divisible_pow2(mp, q))
-            vp--;
+        vm_tz = accept & divisible_pow2(mm, q);
+        vp -= (uint64_t)((accept ^ 1) & divisible_pow2(mp, q));   /* no branch */
     }
 
     if (vm_tz || vr_tz) {
@@ -654,16 +653,79 @@ static struct shortest shortest(uint64_t bits)
             removed += 2;
             last = last >= 50 ? 5 : 0;
         }
-        if (vp / 10 > vm / 10) {
-            last = (int)(vr % 10);
-            vr /= 10;
-            vp /= 10;
-            vm /= 10;
-            removed++;
+        {                                   /* one more digit: selected by */
+            uint64_t vr10 = vr / 10, vm10 = vm / 10;   /* masks, not branched on */
+            int one = vp / 10 > vm10;
+            uint64_t take = (uint64_t)0 - (uint64_t)one;
+            last = (int)(((uint64_t)last & ~take) | ((vr - 10 * vr10) & take));
+            vr = (vr & ~take) | (vr10 & take);
+            vm = (vm & ~take) | (vm10 & take);
+            removed += one;
         }
-        out = vr + (vr == vm || last >= 5);
+        out = vr + ((vr == vm) | (last >= 5));
     }
     return (struct shortest){ out, e10 + removed };
+}
+
+/* The shortest digits of a positive double that is exactly a decimal of
+ * at most 15 significant digits (0.25, 1234.75, 3e6: grid positions,
+ * times, counts); 0 for every other double, which Ryu then takes.
+ *
+ * With the double m * 2^e (m odd, trailing zero bits moved into e) its
+ * value is the integer m * 2^e for e >= 0, and m * 5^-e * 10^e for e < 0:
+ * a decimal D * 10^x exactly.  When D < 10^15 (15 digits, DBL_DIG) no other
+ * decimal of 15 digits or fewer reads back to the same double (decimals of
+ * up to 15 digits are further apart than doubles in every binade: D. W.
+ * Matula, "In-and-out conversions", CACM 11(1), 1968), so D without its
+ * trailing zeros is the shortest, and, being exact, the nearest: Ryu's
+ * result, found with one multiply instead of Ryu's scaled interval.
+ * e >= -22 keeps 5^-e below 2^52 and the value normal. */
+static int short_exact(uint64_t bits, struct shortest *r)
+{
+    static const uint64_t pow5[23] = {
+        1u, 5u, 25u, 125u, 625u, 3125u, 15625u, 78125u, 390625u, 1953125u,
+        9765625u, 48828125u, 244140625u, 1220703125u, 6103515625u,
+        30517578125u, 152587890625u, 762939453125u, 3814697265625u,
+        19073486328125u, 95367431640625u, 476837158203125u, 2384185791015625u
+    };
+    const uint64_t max = UINT64_C(1000000000000000);   /* 10^15 */
+    int bexp = (int)(bits >> 52);
+    uint64_t m = (bits & ((UINT64_C(1) << 52) - 1)) | (UINT64_C(1) << 52);
+    int tz, e;
+    uint64_t d;
+
+    if (bexp == 0)
+        return 0;                           /* subnormal */
+    tz = __builtin_ctzll(m);
+    m >>= tz;
+    e = bexp - 1075 + tz;
+    if (e >= 0) {
+        if (e > 10 || (d = m << e) >= max)
+            return 0;
+        e = 0;
+    } else {
+        if (e < -22 || m >= max / pow5[-e] + 1)
+            return 0;
+        d = m * pow5[-e];
+        if (d >= max)
+            return 0;
+    }
+    while (d % 10 == 0) {
+        d /= 10;
+        e++;
+    }
+    r->digits = d;
+    r->exp10 = e;
+    return 1;
+}
+
+static struct shortest shortest_digits(uint64_t bits)
+{
+    struct shortest r;
+
+    if (short_exact(bits, &r))
+        return r;
+    return shortest(bits);
 }
 
 /* The bits of |x|. */
@@ -683,16 +745,11 @@ int rtq_number_shortest(double x, uint64_t *digits, int *exp10)
 
     if (!isfinite(x) || x == 0)
         return RTQ_EINVAL;
-    r = shortest(to_bits_abs(x));
+    r = shortest_digits(to_bits_abs(x));
     *digits = r.digits;
     *exp10 = r.exp10;
     return RTQ_SUCCESS;
 }
-
-static const char two_digits[201] =
-    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-    "8081828384858687888990919293949596979899";
 
 /* Number of decimal digits of v (1 <= v < 10^19): from the bit length,
  * t = floor(bits * log10(2)) (1233 / 4096 = 0.30103) is the digit count or
@@ -704,110 +761,221 @@ static int decimal_length(uint64_t v)
     return t + (v >= pow10_u64[t]);
 }
 
-/* The 2 and 4 digits of v < 100 and v < 10000 at o. */
-static void put2(char *o, uint32_t v)
+/* The eight ASCII digits of v < 10^8, most significant first, as the word
+ * a little-endian store writes: no table, no loop, no branch.  Each step
+ * splits every lane in two, by multiplying with a scaled reciprocal:
+ *   10^4: 32-bit lanes hold v / 10^4 and v % 10^4;
+ *   100:  (y * 10486) >> 20 = y / 100 for y < 10^4 (10486 / 2^20 exceeds
+ *         1/100 by 2.3e-7, y times that stays below the 0.01 that y % 100
+ *         <= 99 leaves); the 32-bit lanes' products (< 2^27) do not meet;
+ *   10:   (z * 103) >> 10 = z / 10 for z < 100 (103 / 2^10 exceeds 1/10 by
+ *         5.9e-4, times z < 0.059 < 0.1); 16-bit lanes, products < 2^14.
+ * The masks drop the bits a lane's product shifts into its neighbour.
+ * (Checked for every v < 10^8 by test_number_shortest.) */
+ALWAYS_INLINE static uint64_t eight_digits(uint32_t v)
 {
-    memcpy(o, two_digits + 2 * v, 2);
+    uint64_t x = (v / 10000u) | ((uint64_t)(v % 10000u) << 32);
+    uint64_t h = ((x * 10486u) >> 20) & UINT64_C(0x0000007f0000007f);
+
+    x = h | ((x - h * 100u) << 16);
+    h = ((x * 103u) >> 10) & UINT64_C(0x000f000f000f000f);
+    x = h | ((x - h * 10u) << 8);
+    return x + UINT64_C(0x3030303030303030);
 }
 
-static void put4(char *o, uint32_t v)
+static void store8(char *o, uint64_t w)
 {
-    put2(o, v / 100);
-    put2(o + 2, v % 100);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    w = __builtin_bswap64(w);
+#endif
+    memcpy(o, &w, 8);
 }
 
-/* The n digits of v (n = decimal_length(v)) into o[0..n): eight at a time
- * from the right, each eight as two independent fours (short dependency
- * chains of 32-bit divisions by constants). */
-static void put_digits(char *o, uint64_t v, int n)
-{
-    char *p = o + n;
-    uint32_t w;
+/* The 17 ASCII digits B[0..17) of 10^16 <= v < 10^17: B[0] in top,
+ * B[1..9) in w1 and B[9..17) in w2 (B[i] the byte i - 1 resp. i - 9 of
+ * the little-endian word).  Kept in registers: the layout stores them and
+ * never reads them back (a wide load of narrower stores just made stalls
+ * the pipeline). */
+#define DIGITS 17
 
-    while (v >= 100000000u) {
-        uint32_t lo = (uint32_t)(v % 100000000u);
-        v /= 100000000u;
-        p -= 8;
-        put4(p, lo / 10000);
-        put4(p + 4, lo % 10000);
-    }
-    for (w = (uint32_t)v; w >= 100; w /= 100) {
-        p -= 2;
-        put2(p, w % 100);
-    }
-    if (w >= 10)
-        put2(p - 2, w);
-    else
-        p[-1] = (char)('0' + w);
+struct digit_string {
+    uint64_t w1, w2;
+    char top;
+};
+
+ALWAYS_INLINE static struct digit_string seventeen_digits(uint64_t v)
+{
+    uint64_t hi = v / 100000000u;                  /* < 10^9 */
+    uint32_t lo = (uint32_t)(v - hi * 100000000u);
+    uint32_t top = (uint32_t)(hi / 100000000u);    /* 1..9 */
+    struct digit_string d;
+
+    d.top = (char)('0' + top);
+    d.w1 = eight_digits((uint32_t)hi - top * 100000000u);
+    d.w2 = eight_digits(lo);
+    return d;
 }
 
-/* Write digits (n of them) with decimal exponent x10 (value d0.d1d2... *
- * 10^x10) at o as %.Pg would lay them out, P = max(15, n); returns the end.
- * The digits are written in place and the point moved in after them. */
-static char *layout(char *o, uint64_t digits, int n, int x10)
+/* B[0..17) at o (skip 0), or B[0], '.', B[1..17) (skip 1: d.ddd). */
+ALWAYS_INLINE static void put_split(char *o, struct digit_string d, int skip)
 {
+    o[0] = d.top;
+    o[1] = '.';
+    store8(o + 1 + skip, d.w1);
+    store8(o + 9 + skip, d.w2);
+}
+
+/* The 17 bytes at o with a '.' after the first k, 2 <= k <= 15: B[0..k),
+ * '.', B[k..17), the digits before the point shifted in registers.  First
+ * the digits from B[0] on one byte to the right (positions k+1.. are
+ * then right), then the first 8 or 16 bytes of the result over them. */
+ALWAYS_INLINE static void put_with_point(char *o, struct digit_string d, int k)
+{
+    u128 head = (uint8_t)d.top | ((u128)d.w1 << 8) | ((u128)d.w2 << 72);  /* B[0..16) */
+    u128 keep = ((u128)1 << (8 * k)) - 1;
+    u128 out = (head & keep) | ((u128)'.' << (8 * k)) | ((head & ~keep) << 8);
+
+    put_split(o + 1, d, 0);
+    store8(o, (uint64_t)out);
+    store8(o + 8, (uint64_t)(out >> 64));
+}
+
+/* The n digits d (decimal exponent x10: the value is d0.d1d2... * 10^x10)
+ * at o as %.Pg lays them out, P = max(15, n); returns the end.  d is
+ * scaled to 17 digits first, so the digit string is always 17 long (the
+ * digits, then '0's) and the digit count costs no branch; the bytes after
+ * the end are scratch, at most 24 from o in all. */
+ALWAYS_INLINE static char *layout(char *o, uint64_t d, int n, int x10)
+{
+    struct digit_string ds = seventeen_digits(d * pow10_u64[DIGITS - n]);
     int prec = n > 15 ? n : 15;
 
-    if (x10 < -4 || x10 >= prec) {
+    if (x10 < -4 || x10 >= prec) {          /* d.ddde+XX */
         int ax = x10 < 0 ? -x10 : x10;
-        put_digits(o + 1, digits, n);      /* d.ddd: first digit moves left */
-        o[0] = o[1];
-        if (n > 1) {
-            o[1] = '.';
-            o += n + 1;
-        } else {
-            o += 1;
-        }
-        *o++ = 'e';
-        *o++ = x10 < 0 ? '-' : '+';
-        if (ax >= 100)
+        put_split(o, ds, 1);
+        o += n + (n > 1);                   /* no point after one digit */
+        o[0] = 'e';
+        o[1] = x10 < 0 ? '-' : '+';
+        o += 2;
+        if (ax >= 100) {
             *o++ = (char)('0' + ax / 100);
-        put2(o, (uint32_t)(ax % 100));
+            ax %= 100;
+        }
+        o[0] = (char)('0' + ax / 10);
+        o[1] = (char)('0' + ax % 10);
         return o + 2;
     }
     if (x10 < 0) {                          /* 0.000ddd */
-        memcpy(o, "0.0000", (size_t)(1 - x10));
+        memcpy(o, "0.000000", 8);
         o += 1 - x10;
-        put_digits(o, digits, n);
+        put_split(o, ds, 0);
         return o + n;
     }
-    if (n <= x10 + 1) {                     /* ddd000 */
-        put_digits(o, digits, n);
-        memset(o + n, '0', (size_t)(x10 + 1 - n));
+    if (n <= x10 + 1) {                     /* ddd000: n <= 15, x10 <= 14 */
+        put_split(o, ds, 0);                /* the '0's are the scaling's */
         return o + x10 + 1;
     }
-    put_digits(o, digits, n);               /* ddd.ddd */
-    memmove(o + x10 + 2, o + x10 + 1, (size_t)(n - x10 - 1));
-    o[x10 + 1] = '.';
-    return o + n + 1;
+    if (x10 == 0) {                         /* d.ddd */
+        put_split(o, ds, 1);
+        return o + n + 1;
+    }
+    if (x10 < 15) {                         /* ddd.ddd */
+        put_with_point(o, ds, x10 + 1);
+        return o + n + 1;
+    }
+    put_split(o, ds, 0);                    /* 16 digits . 1 digit */
+    o[17] = o[16];
+    o[16] = '.';
+    return o + 18;
+}
+
+/* 0, an infinity or a NaN, from the bits of |x|. */
+static int special(uint64_t abs_bits)
+{
+    return abs_bits - 1 >= (UINT64_C(0x7ff) << 52) - 1;
+}
+
+/* The sign of x at o: '-' is written always and kept for x < 0 (no
+ * branch); returns where the digits go. */
+ALWAYS_INLINE static char *put_sign(char *o, uint64_t bits)
+{
+    *o = '-';
+    return o + (bits >> 63);
+}
+
+/* The special x after its sign at o. */
+static char *put_special(char *o, uint64_t bits)
+{
+    uint64_t abs_bits = bits & ~(UINT64_C(1) << 63);
+
+    if (abs_bits == 0) {
+        *o = '0';
+        return o + 1;
+    }
+    if (abs_bits > UINT64_C(0x7ff) << 52) {
+        o -= bits >> 63;                    /* a NaN is "nan", whatever its sign */
+        memcpy(o, "nan", 3);
+    } else {
+        memcpy(o, "inf", 3);
+    }
+    return o + 3;
+}
+
+ALWAYS_INLINE static char *put_shortest(char *o, struct shortest r)
+{
+    int n = decimal_length(r.digits);
+
+    return layout(o, r.digits, n, r.exp10 + n - 1);
+}
+
+static uint64_t to_bits(double x)
+{
+    uint64_t bits;
+
+    memcpy(&bits, &x, sizeof bits);
+    return bits;
+}
+
+/* x at o; returns the end.  Writes at most 24 bytes from o (bytes after
+ * the end are scratch). */
+ALWAYS_INLINE static char *format_at(char *o, double x)
+{
+    uint64_t bits = to_bits(x), abs_bits = bits & ~(UINT64_C(1) << 63);
+
+    o = put_sign(o, bits);
+    if (special(abs_bits))
+        return put_special(o, bits);
+    return put_shortest(o, shortest_digits(abs_bits));
 }
 
 size_t rtq_number_format(double x, char *buf)
 {
-    uint64_t bits;
-    struct shortest r;
-    char *o = buf;
-    int n;
+    char *o = format_at(buf, x);
 
-    memcpy(&bits, &x, sizeof bits);
-    if (bits >> 63)
-        *o++ = '-';
-    bits &= ~(UINT64_C(1) << 63);
-    if (bits >= UINT64_C(0x7ff) << 52) {    /* infinity or NaN */
-        if (bits > UINT64_C(0x7ff) << 52)
-            o = buf;                        /* a NaN is "nan", whatever its sign */
-        memcpy(o, bits > UINT64_C(0x7ff) << 52 ? "nan" : "inf", 4);
-        return (size_t)(o - buf) + 3;
-    }
-    if (bits == 0) {
-        memcpy(o, "0", 2);
-        return (size_t)(o - buf) + 1;
-    }
-    r = shortest(bits);
-    n = decimal_length(r.digits);
-    o = layout(o, r.digits, n, r.exp10 + n - 1);
     *o = '\0';
     return (size_t)(o - buf);
+}
+
+/* The separator after the number c of a row of ncols: sep, or LF after the
+ * last; c then counts on (0 after the last).  Selected, not branched on: a
+ * loop per row would end in a mispredicted branch every row. */
+ALWAYS_INLINE static char *put_sep(char *o, size_t *c, size_t ncols, char sep)
+{
+    int end = ++*c == ncols;
+
+    *o = end ? '\n' : sep;
+    *c &= (size_t)end - 1;
+    return o + 1;
+}
+
+char *rtq_number_format_rows(const double *v, size_t nrows, size_t ncols, char sep,
+                             char *o)
+{
+    size_t i, n = nrows * ncols, c = 0;
+
+    for (i = 0; i < n; i++)
+        o = put_sep(format_at(o, v[i]), &c, ncols, sep);
+    return o;
 }
 
 char *rtq_number_str(double x, char *buf)

@@ -70,6 +70,16 @@ int rtq_number_parse_scaled(const char *s, size_t len, int pow10, double *out);
  * infinities -> "inf" / "-inf". */
 size_t rtq_number_format(double x, char *buf);
 
+/* The nrows x ncols values v (row after row) formatted as
+ * rtq_number_format formats each, sep between two of a row, each row
+ * ended by LF, at o (not NUL-terminated); returns the end.  o must have
+ * room for nrows * (ncols * RTQ_NUMBER_BUFSIZE + 1) bytes: each number is
+ * laid out with fixed-size moves that may run past its end, so the bytes
+ * after the returned end are scratch.  The stream writer formats a block
+ * of rows with one call (docs/performance.md, "Text I/O"). */
+char *rtq_number_format_rows(const double *v, size_t nrows, size_t ncols, char sep,
+                             char *o);
+
 /* rtq_number_format(x, buf) returning buf, for printf arguments:
  *     snprintf(s, n, "%s:%s", RTQ_NUMBER_STR(a), RTQ_NUMBER_STR(b));
  * RTQ_NUMBER_STR gives each call its own buffer, alive to the end of the

@@ -247,6 +247,18 @@ static void check(double x, int full, int search)
         check_search(x, s, n);
 }
 
+/* A random decimal of nd significant digits with its point anywhere in
+ * or around them ("0.00ddd", "dd.ddd", "ddd000"), as text. */
+static void random_decimal_digits(char *s, int nd)
+{
+    int i, shift = (int)(rnd() % 24) - 12;
+    char *o = s;
+
+    for (i = 0; i < nd; i++)
+        *o++ = (char)('0' + (i == 0 ? 1 + rnd() % 9 : rnd() % 10));
+    sprintf(o, "e%d", shift);
+}
+
 static long sample_size(void)
 {
     const char *v = getenv("RTQ_NUMBER_N"), *san = getenv("RTQ_SANITIZE");
@@ -343,6 +355,83 @@ static void test_format_examples(void)
         rtq_number_format(t[i].x, buf);
         rtq_test_str(buf, t[i].s, "shortest text");
     }
+}
+
+/* Doubles that are exactly short decimals (the formatter's path without
+ * Ryu: k * 2^-j, grid positions such as 1234.75, integers times powers of
+ * ten, decimals of up to 15 digits read back) and their neighbours (which
+ * must leave that path), all fully checked. */
+static void test_format_short_decimals(long n)
+{
+    long i;
+
+    for (i = 0; i < n; i++) {
+        uint64_t k = rnd() >> (11 + rnd() % 53);
+        int j = (int)(rnd() % 40);
+        double x = ldexp((double)k, -j);
+        char s[40];
+        check(x, 1, i % 16 == 0);
+        check(-x, 0, 0);
+        check(nextafter(x, INFINITY), 1, 0);
+        check((double)(rnd() % 100000) * pow(10, (double)(rnd() % 12)), 1, 0);
+        random_decimal_digits(s, 1 + (int)(rnd() % 15));
+        check(c_strtod(s), 1, 0);
+    }
+}
+
+/* Every integer 10^8 <= N < 2 * 10^8 prints as itself: its 9 digits go
+ * through the eight-digit conversion with each value below 10^8 (every
+ * seventh under the sanitizers). */
+static void test_format_eight_digits(void)
+{
+    const char *san = getenv("RTQ_SANITIZE");
+    uint32_t step = san && strcmp(san, "ON") == 0 ? 7 : 1, v, k;
+    long bad = 0;
+    char want[16] = "100000000", got[RTQ_NUMBER_BUFSIZE];
+
+    for (v = 0; v < 100000000u; v += step) {
+        rtq_number_format(100000000.0 + v, got);
+        if (memcmp(want, got, 10) != 0 && bad++ < 10)
+            fprintf(stderr, "  %s printed \"%s\"\n", want, got);
+        for (k = 0; k < step; k++) {        /* want + 1, decimal */
+            int i = 8;
+            while (want[i] == '9')
+                want[i--] = '0';
+            want[i]++;
+        }
+    }
+    rtq_test_int(bad, 0, "every 9-digit integer 1xxxxxxxx prints as itself");
+}
+
+/* rtq_number_format_rows gives the bytes of rtq_number_format joined by the
+ * separator, rows ended by LF, whatever the values (specials included)
+ * and the number of columns. */
+static void test_format_rows(void)
+{
+    const double special[] = { 0.0, -0.0, NAN, -NAN, INFINITY, -INFINITY, 5e-324,
+                               0.25, 1e21, -1e-5, 123456.75, 1e15, 9007199254740993.0 };
+    double v[7 * 50];
+    char got[7 * 50 * RTQ_NUMBER_BUFSIZE + 50], want[sizeof got], *o, *w;
+    size_t ncols, i, bad = 0;
+
+    for (ncols = 1; ncols <= 7; ncols++) {
+        size_t nrows = 50 - ncols, r, c;
+        for (i = 0; i < nrows * ncols; i++)
+            v[i] = rnd() % 3 ? from_bits(rnd())
+                             : special[rnd() % (sizeof special / sizeof special[0])];
+        o = rtq_number_format_rows(v, nrows, ncols, ncols == 3 ? '\t' : ' ', got);
+        w = want;
+        for (r = 0; r < nrows; r++)
+            for (c = 0; c < ncols; c++) {
+                w += rtq_number_format(v[r * ncols + c], w);
+                *w++ = c + 1 < ncols ? (ncols == 3 ? '\t' : ' ') : '\n';
+            }
+        if (o - got != w - want || memcmp(got, want, (size_t)(w - want)) != 0)
+            bad++;
+    }
+    o = rtq_number_format_rows(v, 0, 5, ' ', got);
+    rtq_test_true(o == got, "no rows, no bytes");
+    rtq_test_int((long)bad, 0, "format_rows is format joined, for 1..7 columns");
 }
 
 /* ---------------------------------------------------------------- parse */
@@ -543,6 +632,7 @@ int main(void)
     test_format_structured();
     test_format_exponents(n / 100000 > 4 ? n / 100000 : 4);
     test_format_random(n);
+    test_format_short_decimals(n / 200);
     printf("formatting: %ld doubles, %ld fully checked, %ld against the %%.pg search\n",
            cnt.tested, cnt.full, cnt.search);
     printf("  (%ld with printf's nearest n digits not reading back)\n", cnt.layout_skipped);
@@ -551,6 +641,8 @@ int main(void)
     rtq_test_int(cnt.nearest, 0, "the nearest of the shortest decimals");
     rtq_test_int(cnt.layout, 0, "layout of %.Pg, P = max(15, digits)");
     rtq_test_int(cnt.below_search, 0, "never longer than the %.pg search");
+    test_format_eight_digits();
+    test_format_rows();
     test_parse(n / 12);
     test_parse_cell();
     test_parse_plain();
