@@ -939,14 +939,13 @@ ALWAYS_INLINE static void put_with_point(char *o, struct digit_string d, int k)
     store8(o + 8, (uint64_t)(out >> 64));
 }
 
-/* The n digits d (decimal exponent x10: the value is d0.d1d2... * 10^x10)
- * at o as %.Pg lays them out, P = max(15, n); returns the end.  d is
- * scaled to 17 digits first, so the digit string is always 17 long (the
- * digits, then '0's) and the digit count costs no branch; the bytes after
- * the end are scratch, at most 24 from o in all. */
-ALWAYS_INLINE static char *layout(char *o, uint64_t d, int n, int x10)
+/* The n digits (decimal exponent x10: the value is d0.d1d2... * 10^x10)
+ * at o as %.Pg lays them out, P = max(15, n); returns the end.  ds is the
+ * digit string of the digits scaled to 17 (digit_string(): the digits,
+ * then '0's), so the digit count costs no branch; the bytes after the end
+ * are scratch, at most 24 from o in all. */
+ALWAYS_INLINE static char *layout(char *o, struct digit_string ds, int n, int x10)
 {
-    struct digit_string ds = seventeen_digits(d * pow10_u64[DIGITS - n]);
     int prec = n > 15 ? n : 15;
 
     if (x10 < -4 || x10 >= prec) {          /* d.ddde+XX */
@@ -1020,11 +1019,17 @@ static char *put_special(char *o, uint64_t bits)
     return o + 3;
 }
 
+/* The digit string of the n digits d, scaled to 17 digits. */
+ALWAYS_INLINE static struct digit_string digit_string(uint64_t d, int n)
+{
+    return seventeen_digits(d * pow10_u64[DIGITS - n]);
+}
+
 ALWAYS_INLINE static char *put_shortest(char *o, struct shortest r)
 {
     int n = decimal_length(r.digits);
 
-    return layout(o, r.digits, n, r.exp10 + n - 1);
+    return layout(o, digit_string(r.digits, n), n, r.exp10 + n - 1);
 }
 
 static uint64_t to_bits(double x)
@@ -1067,12 +1072,34 @@ ALWAYS_INLINE static char *put_sep(char *o, size_t *c, size_t ncols, char sep)
     return o + 1;
 }
 
+/* Two numbers at a time: the digits of both, up to their ASCII strings,
+ * are computed before either is stored (the second's place depends on the
+ * first's length), so that the processor overlaps the two long chains of
+ * multiplications. */
 char *rtq_number_format_rows(const double *v, size_t nrows, size_t ncols, char sep,
                              char *o)
 {
+    const uint64_t abs_mask = ~(UINT64_C(1) << 63);
     size_t i, n = nrows * ncols, c = 0;
 
-    for (i = 0; i < n; i++)
+    for (i = 0; i + 2 <= n; i += 2) {
+        uint64_t a = to_bits(v[i]), b = to_bits(v[i + 1]);
+        if (special(a & abs_mask) | special(b & abs_mask)) {
+            o = put_sep(format_at(o, v[i]), &c, ncols, sep);
+            o = put_sep(format_at(o, v[i + 1]), &c, ncols, sep);
+        } else {
+            struct shortest ra = shortest_digits(a & abs_mask);
+            struct shortest rb = shortest_digits(b & abs_mask);
+            int na = decimal_length(ra.digits), nb = decimal_length(rb.digits);
+            struct digit_string da = digit_string(ra.digits, na);
+            struct digit_string db = digit_string(rb.digits, nb);
+            o = layout(put_sign(o, a), da, na, ra.exp10 + na - 1);
+            o = put_sep(o, &c, ncols, sep);
+            o = layout(put_sign(o, b), db, nb, rb.exp10 + nb - 1);
+            o = put_sep(o, &c, ncols, sep);
+        }
+    }
+    if (i < n)
         o = put_sep(format_at(o, v[i]), &c, ncols, sep);
     return o;
 }
