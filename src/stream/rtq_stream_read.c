@@ -1,9 +1,10 @@
 /* rtq_stream_read.c — the stream reader (format: docs/stream.md).
  *
  * Text is read through one buffer of our own: big fread()s, no allocation
- * per row.  The common data row is parsed straight from the buffer, its line
- * end found by the cell scan (fast_row); every other line is found with
- * memchr and its cells tokenized in place (next_line, parse_cells).  Binary rows
+ * per row.  Common data rows are parsed straight from the buffer, a block
+ * of rows per call of the scanner, their line ends found by the cell scan
+ * (fast_rows; fast_row for one row); every other line is found with memchr
+ * and its cells tokenized in place (next_line, parse_cells).  Binary rows
  * are fread() straight into the caller's block.  Every error names the
  * stream and the line (text) or row (binary).
  */

@@ -1,7 +1,8 @@
 /* rtq_stream_write.c — the stream writer (format: docs/stream.md).
  *
  * Output goes through one big buffer and fwrite(); binary blocks larger than
- * the buffer go straight to fwrite().  The first write error is kept and
+ * the buffer go straight to fwrite().  Numeric text rows are formatted into
+ * the buffer as many per call of rtq_number_format_rows as it holds.  The first write error is kept and
  * returned by every later call, and by rtq_writer_close at the latest.
  */
 #include "rtq_stream.h"

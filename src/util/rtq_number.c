@@ -21,8 +21,15 @@
  *
  * Formatting: the shortest decimal that reads back to the same double, by
  * Ryu (U. Adams, "Ryu: fast float-to-string conversion", PLDI 2018,
- * written from the paper), then laid out as printf's %g would
+ * written from the paper; doubles that are exactly decimals of up to 15
+ * digits without it, see short_exact()), then laid out as printf's %g would
  * lay out those digits with precision max(15, digits); see rtq_number.h.
+ *
+ * Speed (docs/performance.md, "Text I/O"): both directions are chains of
+ * dependent multiplications per number, and a mispredicted branch costs
+ * as much as a dozen of them; so the hot paths select where the data are
+ * random (signs, digit counts, row ends) and branch only where they are
+ * not, and rows are handled in blocks, not one call per row.
  *
  * Both use rtq_number_pow5.h, the 128-bit powers of five generated (with
  * exact integers, and checked) by the committed script rtq_number_pow5.py.
