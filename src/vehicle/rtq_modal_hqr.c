@@ -53,6 +53,70 @@ void rtq_hqr_balance(double *A, size_t n)
     }
 }
 
+/* One Householder reflector P = I - tau v v^T (v[0] = 1 implied) that
+ * takes x = A(k+1:n-1, k) to (beta, 0, ..., 0): beta = -sign(x0) |x|, as
+ * in LAPACK's dlarfg (|x| by the scaled 2-norm, below); tau = 0 when x is
+ * already so. v(1:) is left in x(1:). */
+static double hessenberg_reflector(double *x, size_t len, double *beta)
+{
+    double scale = 0, ssq = 1;
+    for (size_t i = 1; i < len; i++)
+        if (x[i] != 0) {
+            double a = fabs(x[i]);
+            if (scale < a)
+                ssq = 1 + ssq * (scale / a) * (scale / a), scale = a;
+            else
+                ssq += (a / scale) * (a / scale);
+        }
+    *beta = x[0];
+    if (scale == 0)
+        return 0;
+    double xnorm = scale * sqrt(ssq), b = -copysign(hypot(x[0], xnorm), x[0]);
+    double tau = (b - x[0]) / b, inv = 1 / (x[0] - b);
+    for (size_t i = 1; i < len; i++)
+        x[i] *= inv;
+    *beta = b;
+    return tau;
+}
+
+RTQ_HQR_CLONES
+void rtq_hqr_hessenberg(double *A, size_t n, double *w)
+{
+    for (size_t k = 0; k + 2 < n; k++) {
+        size_t len = n - k - 1;
+        double *v = &AT(A, n, k + 1, k), beta;
+        double tau = hessenberg_reflector(v, len, &beta);
+        if (tau == 0)
+            continue;
+        v[0] = 1;
+        /* from the right, A(0:n-1, k+1:n-1) (I - tau v v^T): w = A v ... */
+        for (size_t r = 0; r < n; r++)
+            w[r] = 0;
+        for (size_t j = 0; j < len; j++) {
+            const double *c = &AT(A, n, 0, k + 1 + j);
+            for (size_t r = 0; r < n; r++)
+                w[r] += c[r] * v[j];
+        }
+        for (size_t j = 0; j < len; j++) {
+            double *c = &AT(A, n, 0, k + 1 + j), t = tau * v[j];
+            for (size_t r = 0; r < n; r++)
+                c[r] -= w[r] * t;
+        }
+        /* ... then from the left, (I - tau v v^T) A(k+1:n-1, k+1:n-1) */
+        for (size_t j = k + 1; j < n; j++) {
+            double *c = &AT(A, n, k + 1, j), d = 0;
+            for (size_t r = 0; r < len; r++)
+                d += v[r] * c[r];
+            d *= tau;
+            for (size_t r = 0; r < len; r++)
+                c[r] -= d * v[r];
+        }
+        v[0] = beta;
+        for (size_t r = 1; r < len; r++)
+            v[r] = 0;
+    }
+}
+
 /* Eigenvalues of [a b; c d]. The discriminant p^2 + bc (p = (a - d)/2) is
  * formed scaled, as in LAPACK's dlanv2, so that it neither overflows nor
  * loses the smaller term needlessly; for real roots the larger one comes
@@ -268,7 +332,7 @@ RTQ_HQR_CLONES static void sweep(double *h, size_t n, size_t l, size_t m, size_t
 int rtq_hqr_eigenvalues(double *h, size_t n, double *wr, double *wi)
 {
     const double ulp = DBL_EPSILON, smlnum = DBL_MIN * ((double)n / ulp);
-    for (size_t j = 0; j + 2 < n; j++)          /* dgehrd leaves reflectors here */
+    for (size_t j = 0; j + 2 < n; j++)          /* a Hessenberg form may keep reflectors here */
         for (size_t r = j + 2; r < n; r++)
             AT(h, n, r, j) = 0;
     int itmax = 30 * (int)(n > 10 ? n : 10), since = 0;   /* iterations since a deflation */

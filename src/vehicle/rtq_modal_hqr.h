@@ -5,8 +5,10 @@
  * LAPACK's dgeev with no vectors is dgebal + dgehrd + dhseqr; for the
  * orders of a vehicle block (tens of states) dhseqr runs dlahqr, whose
  * time goes largely into helper calls (dlarfg, dnrm2, dlapy2, dlamch) for
- * 3-element reflectors. Here balancing and the double-shift QR iteration
- * are written out, the Hessenberg reduction is LAPACK's dgehrd.
+ * 3-element reflectors. Here balancing, the Hessenberg reduction and the
+ * double-shift QR iteration are written out (the programs link the
+ * reference BLAS, whose unblocked dgemv/dger made dgehrd a third of the
+ * root locus: docs/performance.md).
  */
 #ifndef RTQ_MODAL_HQR_H
 #define RTQ_MODAL_HQR_H
@@ -22,6 +24,14 @@
  * the rounding of what follows improves. A row or column without
  * off-diagonal entries is left alone. */
 void rtq_hqr_balance(double *A, size_t n);
+
+/* Reduce A (n x n, column-major) in place to upper Hessenberg form by the
+ * similarity of n - 2 Householder reflectors [Golub and Van Loan,
+ * Algorithm 7.4.2; the reflectors as LAPACK's dlarfg, the order of
+ * LAPACK's dgehd2: each from the right, then from the left]. Entries below
+ * the subdiagonal become 0; the transformation is not kept (eigenvalues
+ * only). w: n doubles of workspace. */
+void rtq_hqr_hessenberg(double *A, size_t n, double *w);
 
 /* Eigenvalues of the upper Hessenberg matrix H (n x n, column-major; the
  * entries below the first subdiagonal are ignored and overwritten) by the

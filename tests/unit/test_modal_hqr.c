@@ -1,10 +1,12 @@
 /* test_modal_hqr.c — the eigenvalue kernel of the root locus
- * (rtq_modal_hqr.h): balancing is exact, and the double-shift QR gives the
+ * (rtq_modal_hqr.h): balancing is exact, the Hessenberg reduction is
+ * LAPACK's dgehrd's to rounding, and the double-shift QR gives the
  * eigenvalues LAPACK's dgeev gives, on random, graded, defective and
  * cycling matrices (the cyclic shift needs the exceptional shifts). */
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -38,12 +40,12 @@ static void sort_eigs(double complex *z, size_t n)
 }
 
 /* Largest distance between the eigenvalues of A (n x n, column-major) by
- * balance + dgehrd + rtq_hqr_eigenvalues and by dgeev, over max |lambda|;
+ * balance + rtq_hqr_hessenberg + rtq_hqr_eigenvalues and by dgeev, over max |lambda|;
  * -1 if the QR iteration failed. Pairs are matched greedily (the nearest
  * unused one), which is exact for distinct eigenvalues. */
 static double compare(const double *A, size_t n)
 {
-    static double H[NMAX * NMAX], L[NMAX * NMAX], tau[NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
+    static double H[NMAX * NMAX], L[NMAX * NMAX], work[NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
         li[NMAX];
     static double complex mine[NMAX], ref[NMAX];
     static int used[NMAX];
@@ -51,8 +53,8 @@ static double compare(const double *A, size_t n)
     memcpy(H, A, n * n * sizeof *A);
     memcpy(L, A, n * n * sizeof *A);
     rtq_hqr_balance(H, n);
-    if (LAPACKE_dgehrd(LAPACK_COL_MAJOR, m, 1, m, H, m, tau) != 0 ||
-        rtq_hqr_eigenvalues(H, n, wr, wi) != 0)
+    rtq_hqr_hessenberg(H, n, work);
+    if (rtq_hqr_eigenvalues(H, n, wr, wi) != 0)
         return -1;
     if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', m, L, m, lr, li, NULL, 1, NULL, 1) != 0)
         return -1;
@@ -188,8 +190,43 @@ static void test_balance(void)
     rtq_test_true(after < 0.01 * before, "balance: off-diagonal norms reduced 100-fold");
 }
 
+/* The reduction is dgehrd's (the same reflectors, dlarfg's sign choice):
+ * the Hessenberg matrices agree to rounding, entries below the subdiagonal
+ * are 0, and a matrix already Hessenberg (or of order <= 2) is unchanged. */
+static void test_hessenberg(void)
+{
+    static double A[NMAX * NMAX], H[NMAX * NMAX], R[NMAX * NMAX], tau[NMAX], work[NMAX];
+    const size_t sizes[] = {1, 2, 3, 5, 17, 60, 80};
+    for (size_t s = 0; s < sizeof sizes / sizeof *sizes; s++) {
+        size_t n = sizes[s];
+        lapack_int m = (lapack_int)n;
+        double big = 0, worst = 0, below = 0;
+        for (size_t i = 0; i < n * n; i++)
+            A[i] = uniform(), big = fmax(big, fabs(A[i]));
+        memcpy(H, A, n * n * sizeof *A);
+        memcpy(R, A, n * n * sizeof *A);
+        rtq_hqr_hessenberg(H, n, work);
+        rtq_test_true(LAPACKE_dgehrd(LAPACK_COL_MAJOR, m, 1, m, R, m, tau) == 0, "dgehrd");
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++) {
+                if (i > j + 1)
+                    below = fmax(below, fabs(H[j * n + i]));
+                else
+                    worst = fmax(worst, fabs(H[j * n + i] - R[j * n + i]));
+            }
+        rtq_test_true(below == 0, "hessenberg: zeros below the subdiagonal");
+        if (worst > 1e-13 * big * (double)n)
+            fprintf(stderr, "  n = %zu: |H - dgehrd's H| = %.3g of max |A|\n", n, worst / big);
+        rtq_test_true(worst <= 1e-13 * big * (double)n, "hessenberg: dgehrd's H to rounding");
+        memcpy(A, H, n * n * sizeof *A);
+        rtq_hqr_hessenberg(H, n, work);
+        rtq_test_true(memcmp(A, H, n * n * sizeof *A) == 0, "hessenberg: a Hessenberg A is kept");
+    }
+}
+
 int main(void)
 {
+    test_hessenberg();
     test_random();
     test_graded();
     test_special();
