@@ -86,9 +86,14 @@ include(RtqDependencies)
 # drop that from the line and let a later CBLAS (OpenBLAS's libblas) satisfy
 # libgsl, pulling OpenBLAS into every tool and changing which BLAS GSL runs.
 # So libgslcblas stays needed, ahead of the others, as it was without.
-add_link_options(
-  "SHELL:-Wl,--push-state,--no-as-needed ${GSL_CBLAS_LIBRARY} -Wl,--pop-state"
-  "LINKER:--as-needed")
+# With RTQ_STATIC_DEPS (cmake/RtqDependencies.cmake) that holds for
+# librtq.so only: the programs take GSL's CBLAS from its archive.
+set(RTQ_KEEP_GSLCBLAS
+  "SHELL:-Wl,--push-state,--no-as-needed ${GSL_CBLAS_LIBRARY} -Wl,--pop-state")
+add_link_options("LINKER:--as-needed")
+if(NOT RTQ_STATIC_LIBS)
+  add_link_options("${RTQ_KEEP_GSLCBLAS}")
+endif()
 
 # ---- the library --------------------------------------------------------
 file(GLOB RTQ_LIB_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/*/*.c")
@@ -121,7 +126,7 @@ target_compile_definitions(rtq_objects PUBLIC
   RTQ_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/rtq"
   RTQ_VERSION_STRING="${PROJECT_VERSION}"
   RTQ_SUNDIALS_MAJOR=${RTQ_SUNDIALS_MAJOR})
-target_link_libraries(rtq_objects PUBLIC
+set(RTQ_SHARED_DEPS
   PkgConfig::RTQ_FFTW3
   GSL::gsl
   PkgConfig::RTQ_LAPACKE
@@ -129,10 +134,39 @@ target_link_libraries(rtq_objects PUBLIC
   ${RTQ_SUNDIALS_TARGETS}
   PkgConfig::RTQ_CJSON
   ${RTQ_LIBM})
+# The objects take the libraries' headers; each library below links its own
+# set: librtq.so the shared libraries, librtq.a (the programs') the static
+# archives of RTQ_STATIC_LIBS where configure found them.
+# (Headers only: linking the object library, even PRIVATE, would put the
+# shared libraries on every program's line too; CMake 3.25 has no
+# $<COMPILE_ONLY>.)
+foreach(dep IN LISTS RTQ_SHARED_DEPS)
+  if(TARGET ${dep})
+    target_include_directories(rtq_objects PRIVATE
+      $<TARGET_PROPERTY:${dep},INTERFACE_INCLUDE_DIRECTORIES>)
+    target_compile_definitions(rtq_objects PRIVATE
+      $<TARGET_PROPERTY:${dep},INTERFACE_COMPILE_DEFINITIONS>)
+    target_compile_options(rtq_objects PRIVATE
+      $<TARGET_PROPERTY:${dep},INTERFACE_COMPILE_OPTIONS>)
+  endif()
+endforeach()
 add_library(rtq STATIC)
-target_link_libraries(rtq PUBLIC rtq_objects)
+if(RTQ_STATIC_LIBS)
+  # The version strings are referenced weakly (src/util/rtq_version.c), and
+  # a weak reference pulls no member out of an archive: -u does, for the
+  # three small objects that hold them (no start-up cost in a static link).
+  target_link_libraries(rtq PUBLIC rtq_objects ${RTQ_STATIC_LIBS}
+    ${RTQ_SUNDIALS_TARGETS} PkgConfig::RTQ_CJSON ${RTQ_LIBM})
+  target_link_options(rtq INTERFACE
+    "LINKER:-u,fftw_version" "LINKER:-u,gsl_version" "LINKER:-u,LAPACKE_ilaver")
+else()
+  target_link_libraries(rtq PUBLIC rtq_objects ${RTQ_SHARED_DEPS})
+endif()
 add_library(rtq_shared SHARED)
-target_link_libraries(rtq_shared PUBLIC rtq_objects)
+target_link_libraries(rtq_shared PUBLIC rtq_objects ${RTQ_SHARED_DEPS})
+if(RTQ_STATIC_LIBS)
+  target_link_options(rtq_shared PRIVATE "${RTQ_KEEP_GSLCBLAS}")
+endif()
 set_target_properties(rtq_shared PROPERTIES
   OUTPUT_NAME rtq
   VERSION ${PROJECT_VERSION}

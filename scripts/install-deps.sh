@@ -23,8 +23,10 @@
 set -euo pipefail
 
 core=(gcc make libc6-dev cmake pkg-config
-      libfftw3-dev libgsl-dev liblapacke-dev libopenblas-dev libsundials-dev
-      libcjson-dev bats gnuplot-nox jq                # jq: the report test reads limit files
+      libfftw3-dev libgsl-dev liblapacke-dev libsundials-dev libcjson-dev
+      liblapack-dev libblas-dev gfortran      # reference LAPACK/BLAS archives + libgfortran.a:
+                                              # the programs link them statically (CMakeLists.txt)
+      bats gnuplot-nox jq                             # jq: the report test reads limit files
       help2man                                        # man pages from each tool's --help
       python3 python3-numpy python3-scipy)   # scipy: reference values in CLI tests
 bench=(python3-pandas time)   # time: /usr/bin/time for peak memory

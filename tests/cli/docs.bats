@@ -69,17 +69,25 @@ OUTSIDE='seed [0-9]{3}[^;)]{0,30} l\. [0-9]|rtq reference|shared/reference|refer
     done
 }
 
-@test "--version names exactly the numeric libraries the tool loads" {
+@test "--version names exactly the numeric libraries the tool runs with" {
     command -v ldd >/dev/null || skip "ldd not found"
+    command -v nm >/dev/null || skip "nm not found"
     for t in "$RTQ_BIN"/rtq-*; do
         run "$t" --version
         [ "$status" -eq 0 ]
         [[ "${lines[0]}" == "$(basename "$t") (rtq) "* ]]
         shown=$(tr ',' '\n' <<<"${lines[1]}" | awk '{ print $1 }' | sort | tr '\n' ' ')
-        loaded=$(ldd "$t" | awk '{ print $1 }' | sed -nE 's/^lib(fftw3|gsl|lapacke|sundials_cvode|cjson)\.so.*/\1/p' |
+        # a library is in the tool when it is loaded (shared) or when the tool
+        # holds code of it other than its version object (static archives:
+        # CMakeLists.txt RTQ_STATIC_DEPS pulls those into every program)
+        loaded=$({ ldd "$t" | awk '{ print $1 }' |
+                     sed -nE 's/^lib(fftw3|gsl|lapacke|sundials_cvode|cjson)\.so.*/\1/p'
+                   nm "$t" | awk '$2 == "T" { print $3 }' | grep -v '^LAPACKE_ilaver$' |
+                     sed -nE 's/^(fftw|gsl|LAPACKE)_.*/\1/p' |
+                     sed 's/^fftw$/fftw3/; s/^LAPACKE$/lapacke/'; } |
                  sed 's/fftw3/FFTW/; s/gsl/GSL/; s/lapacke/LAPACK/; s/sundials_cvode/SUNDIALS/; s/cjson/cJSON/' |
                  sort -u | tr '\n' ' ')
-        [ "$shown" = "$loaded" ] || { echo "$t --version: '$shown', loads '$loaded'" >&2; return 1; }
+        [ "$shown" = "$loaded" ] || { echo "$t --version: '$shown', runs with '$loaded'" >&2; return 1; }
     done
     # the dispatcher is built on all five
     run rtq --version
