@@ -1,10 +1,9 @@
 /* rtq_stream_read.c — the stream reader (format: docs/stream.md).
  *
  * Text is read through one buffer of our own: big fread()s, no allocation
- * per row.  Common data rows are parsed straight from the buffer, a block
- * of rows per call of the scanner, their line ends found by the cell scan
- * (fast_rows; fast_row for one row); every other line is found with memchr
- * and its cells tokenized in place (next_line, parse_cells).  Binary rows
+ * per row.  The common data row is parsed straight from the buffer, its line
+ * end found by the cell scan (fast_row); every other line is found with
+ * memchr and its cells tokenized in place (next_line, parse_cells).  Binary rows
  * are fread() straight into the caller's block.  Every error names the
  * stream and the line (text) or row (binary).
  */
@@ -505,38 +504,6 @@ static int fast_row(rtq_reader *r, double *row)
     return 1;
 }
 
-static int x_increasing(rtq_reader *r, const double *rows, size_t nrows);
-
-/* As many common data rows (fast_row's) as there are, up to maxrows, read
- * straight from the buffer by one call of the number scanner; returns how
- * many, with those lines consumed.  No row longer than
- * RTQ_STREAM_MAX_LINE is taken: the scan stops that far from the first.
- * Column 0 is checked after the block in one branch-free pass; a row that
- * fails it is found again row by row, so that its error names its line
- * (*st set, the rows before it counted). */
-static size_t fast_rows(rtq_reader *r, double *rows, size_t maxrows, int *st)
-{
-    const char *line = r->buf + r->pos, *e = r->buf + r->end, *stop;
-    size_t k, j, line0 = r->line;
-
-    *st = RTQ_SUCCESS;
-    if (r->pending || r->allow_text)
-        return 0;
-    if ((size_t)(e - line) > RTQ_STREAM_MAX_LINE)
-        e = line + RTQ_STREAM_MAX_LINE;
-    k = rtq_number_parse_plain_rows(line, e, rows, r->ncols, maxrows, &stop);
-    r->pos = r->scan = (size_t)(stop - r->buf);
-    r->line += k;
-    if (!r->check_x || x_increasing(r, rows, k))
-        return k;
-    for (j = 0; j < k; j++) {
-        r->line = line0 + j + 1;
-        if ((*st = check_x(r, rows[j * r->ncols], 0)) != RTQ_SUCCESS)
-            return j;
-    }
-    return k;                               /* not reached: x_increasing failed */
-}
-
 /* Next data row of a text stream, skipping blank and comment lines. */
 static int text_row(rtq_reader *r, double *row)
 {
@@ -685,13 +652,10 @@ int rtq_reader_read(rtq_reader *r, double *rows, size_t maxrows, size_t *nread)
     if (r->binary) {
         st = binary_rows(r, rows, maxrows, nread);
     } else {
-        for (i = 0; i < maxrows;) {     /* blocks of common rows, other lines one by one */
-            i += fast_rows(r, rows + i * r->ncols, maxrows - i, &st);
-            if (st || i == maxrows)
+        for (i = 0; i < maxrows; i++) {
+            st = text_row(r, rows + i * r->ncols);
+            if (st)
                 break;
-            if ((st = text_row(r, rows + i * r->ncols)) != RTQ_SUCCESS)
-                break;
-            i++;
         }
         *nread = i;
         r->rows += i;

@@ -25,11 +25,14 @@
  * digits without it, see short_exact()), then laid out as printf's %g would
  * lay out those digits with precision max(15, digits); see rtq_number.h.
  *
- * Speed (docs/performance.md, "Text I/O"): both directions are chains of
- * dependent multiplications per number, and a mispredicted branch costs
- * as much as a dozen of them; so the hot paths select where the data are
- * random (signs, digit counts, row ends) and branch only where they are
- * not, and rows are handled in blocks, not one call per row.
+ * Speed of formatting (docs/performance.md, "Text I/O"): each number is a
+ * chain of dependent multiplications, and a mispredicted branch costs as
+ * much as a dozen of them; so the formatter selects where the data are
+ * random (sign, digit count, the last digit step, row ends) and branches
+ * only where they are not, and formats blocks of rows, not one call per
+ * row.  (The parser keeps its branches: there the position of the next
+ * number depends on the length of this one, and predicted branches let
+ * the processor run ahead; a branch-free scanner measured slower.)
  *
  * Both use rtq_number_pow5.h, the 128-bit powers of five generated (with
  * exact integers, and checked) by the committed script rtq_number_pow5.py.
@@ -45,9 +48,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "rtq_number_pow5.h"
 
@@ -200,8 +200,7 @@ static int digit_run(uint64_t w)
                   (((w + UINT64_C(0x0606060606060606)) & UINT64_C(0xf0f0f0f0f0f0f0f0)) >> 4)) ^
                  UINT64_C(0x3333333333333333);
 
-    /* 8 for x = 0 without a branch (bsf is undefined for 0) */
-    return (__builtin_ctzll(x | (UINT64_C(1) << 63)) >> 3) + (x == 0);
+    return x ? __builtin_ctzll(x) >> 3 : 8;
 }
 
 static uint64_t digit_value(uint64_t d)
@@ -220,60 +219,10 @@ static uint64_t digit_value(uint64_t d)
 #define ALWAYS_INLINE inline
 #endif
 
-/* The number of leading ASCII digits among the 32 bytes at p (32 if all
- * are): SSE2 compares 16 bytes at once where x86-64 has it (always), the
- * word test above four times elsewhere. */
-ALWAYS_INLINE static int digit_run32(const char *p)
-{
-#if defined(__SSE2__)
-    const __m128i zero = _mm_set1_epi8('0'), nine = _mm_set1_epi8(9);
-    __m128i lo = _mm_sub_epi8(_mm_loadu_si128((const __m128i *)(const void *)p), zero);
-    __m128i hi = _mm_sub_epi8(_mm_loadu_si128((const __m128i *)(const void *)(p + 16)), zero);
-    /* a digit minus '0' is at most 9 as an unsigned byte */
-    uint32_t digit = (uint32_t)_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(lo, nine), lo)) |
-                     ((uint32_t)_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(hi, nine), hi))
-                      << 16);
-    uint64_t other = ~(uint64_t)digit;      /* bit 32 and up set: at most 32 */
-
-    return __builtin_ctzll(other);
-#else
-    int n = digit_run(load8(p)), k;
-
-    for (k = 8; k < 32 && n == k; k += 8)
-        n += digit_run(load8(p + k));
-    return n;
-#endif
-}
-
-/* The value of the first n <= 8 digits of the word w - "00000000" (n = 0
- * included: the two shifts never shift by 64). */
-ALWAYS_INLINE static uint64_t first_digits(uint64_t w, int n)
-{
-    int half = 4 * (8 - n);
-
-    return digit_value((w << half) << half);
-}
-
 ALWAYS_INLINE static const char *scan_digits(const char *p, const char *e, uint64_t *w)
 {
     uint64_t v = *w;
 
-    /* up to 23 digits from three words at once, selected instead of
-     * branched on (how many words a number fills is random) */
-    if (e - p >= 32) {
-        const uint64_t zeros = UINT64_C(0x3030303030303030);
-        uint64_t a = load8(p), b = load8(p + 8), c = load8(p + 16);
-        int n = digit_run32(p), na, nb, nc;
-        na = n < 8 ? n : 8;
-        nb = n < 16 ? n - na : 8;
-        nc = n - na - nb;
-        if (n < 24) {
-            v = v * pow10_u64[na] + first_digits(a - zeros, na);
-            v = v * pow10_u64[nb] + first_digits(b - zeros, nb);
-            *w = v * pow10_u64[nc] + first_digits(c - zeros, nc);
-            return p + n;
-        }
-    }
     while (e - p >= 8) {
         uint64_t word = load8(p);
         int n = digit_run(word);
@@ -325,12 +274,9 @@ ALWAYS_INLINE static const char *scan_decimal(const char *p, const char *e,
     int nfrac = 0;
     long nsig;
 
-    if (p < e) {                            /* the sign, without a branch on it */
-        d->neg = *p == '-';
-        p += d->neg | (*p == '+');
-    } else {
-        d->neg = 0;
-    }
+    d->neg = 0;
+    if (p < e && (*p == '-' || *p == '+'))
+        d->neg = *p++ == '-';
     digits = p;
     if (e - p >= 2 && p[0] == '0' && p[1] == '.')
         p++;                                /* |x| < 1, the common case */
@@ -353,7 +299,7 @@ ALWAYS_INLINE static const char *scan_decimal(const char *p, const char *e,
     }
     /* significant digits: from the first nonzero one (w wrapped if > 19);
      * counted from sig, exact unless the integer part has leading zeros */
-    nsig = (long)(p - sig) - ((sig == digits) & ((nfrac > 0) | (p[-1] == '.')));
+    nsig = (long)(p - sig) - (sig == digits && (nfrac > 0 || p[-1] == '.'));
     if (nsig > 19) {
         for (first = digits; first < p && (*first == '0' || *first == '.'); first++)
             ;
@@ -362,7 +308,7 @@ ALWAYS_INLINE static const char *scan_decimal(const char *p, const char *e,
     d->many = nsig > 19;
     d->w = w;
     d->q = -nfrac;
-    if (p < e && (*p | 0x20) == 'e') {     /* e or E */
+    if (p < e && (*p == 'e' || *p == 'E')) {
         int neg = 0, ev = 0;
         p++;
         if (p < e && (*p == '-' || *p == '+'))
@@ -465,12 +411,7 @@ ALWAYS_INLINE static int decimal_value(const struct decimal *d, double *out)
     if (!(d->q >= 0 && clinger(d->w, d->q, &v)) && !lemire(d->w, d->q, &v) &&
         !(d->q < 0 && clinger(d->w, d->q, &v)))
         return 0;
-    {                                       /* the sign: a bit, not a branch */
-        uint64_t bits;
-        memcpy(&bits, &v, sizeof bits);
-        bits |= (uint64_t)d->neg << 63;
-        memcpy(out, &bits, sizeof bits);
-    }
+    *out = d->neg ? -v : v;
     return 1;
 }
 
@@ -525,43 +466,6 @@ size_t rtq_number_parse_plain_row(const char *s, const char *e, double *out, siz
     }
     *stop = last;
     return j;
-}
-
-/* One loop over the numbers of all the rows, the row end selected rather
- * than branched on (a loop per row ends in a mispredicted branch every
- * row); the only branches taken in a valid block are the loop's. */
-size_t rtq_number_parse_plain_rows(const char *s, const char *e, double *out, size_t ncols,
-                                   size_t maxrows, const char **stop)
-{
-    const char *p = s, *row_end = s;
-    size_t rows = 0, c = 0, i;
-
-    for (i = 0; rows < maxrows && ncols > 0; i++) {
-        struct decimal d = { 0, 0, 0, 0 };
-        const char *q;
-        int last, lf, crlf;
-        while (p < e && is_blank(*p))
-            p++;
-        q = scan_decimal(p, e, &d);
-        if (!q || q == e || !ends_number(*q) || !decimal_value(&d, &out[i]))
-            break;
-        p = q + is_blank(*q);               /* the one blank, or none at the end */
-        while (p < e && is_blank(*p))
-            p++;
-        if (p == e)
-            break;
-        last = ++c == ncols;
-        lf = *p == '\n';
-        crlf = *p == '\r' && e - p > 1 && p[1] == '\n';
-        if ((lf | crlf) != last)
-            break;                          /* too few or too many cells */
-        p += (size_t)last << crlf;          /* past LF or CRLF after the last */
-        rows += (size_t)last;
-        c &= (size_t)last - 1;
-        row_end = last ? p : row_end;
-    }
-    *stop = row_end;
-    return rows;
 }
 
 int rtq_number_parse_cell(const char *s, const char *e, double *out, const char **stop)

@@ -54,19 +54,6 @@ int rtq_number_parse_plain(const char *s, const char *e, double *out,
 size_t rtq_number_parse_plain_row(const char *s, const char *e, double *out, size_t n,
                                   const char **stop);
 
-/* Up to maxrows whole rows of ncols plain decimals from s on, not beyond
- * e: each row optional blanks, ncols numbers as rtq_number_parse_plain
- * reads them separated by blanks, optional blanks, then LF or CRLF.
- * Returns the number of rows read into out (row after row; out must have
- * room for maxrows * ncols values, the values of a row not completed are
- * scratch); *stop is the start of the first line not read (s if none).  A
- * line that is not such a row (a comment, a blank line, a gap, a cell only
- * the general rules read, too few or too many cells, a stray CR, a line
- * not ended before e) ends the call: the caller reads it the general way.
- * The stream reader reads blocks of rows with it. */
-size_t rtq_number_parse_plain_rows(const char *s, const char *e, double *out, size_t ncols,
-                                   size_t maxrows, const char **stop);
-
 /* Parse s[0..len) as rtq_number_parse does and multiply it by 10^pow10
  * exactly: the decimal exponent is shifted before rounding, so "18.94" with
  * pow10 = -3 gives the double nearest 0.01894 (18.94 * 1e-3 in doubles is

@@ -631,74 +631,6 @@ static void test_parse_plain(void)
     }
 }
 
-/* rtq_number_parse_plain_rows on a block of random rows (shortest and
- * 17-digit texts, blanks and tabs, CRLF now and then) reads every row with
- * strtod's values; a line that is not such a row ends the block there. */
-static void test_parse_plain_rows(void)
-{
-    enum { ROWS = 400, COLS = 4 };
-    static char text[ROWS * COLS * 40];
-    static double want[ROWS * COLS], got[ROWS * COLS];
-    size_t line_start[ROWS + 1], r, c, bad = 0;
-    const char *breakers[] = { "# comment\n", "\n", "1 2 3\n", "1 2 3 4 5\n", "1 2\r3 4\n",
-                               "1 nan 3 4\n", "1 2 3 4x\n", "1 2 3 1e999\n" };
-    char *o = text;
-    const char *stop;
-    size_t k, b;
-
-    for (r = 0; r < ROWS; r++) {
-        line_start[r] = (size_t)(o - text);
-        if (r % 7 == 3)
-            *o++ = ' ';
-        for (c = 0; c < COLS; c++) {
-            double x = from_bits(rnd() >> (rnd() % 3 ? 2 : 12));
-            if (!isfinite(x) || fabs(x) < 1e-300)
-                x = (double)(rnd() % 1000) * 0.25;
-            x = rnd() % 2 ? -x : x;
-            if (rnd() % 2)
-                o += rtq_number_format(x, o);
-            else
-                o += sprintf(o, "%.17g", x);
-            {
-                char *t = o;                /* the value as strtod reads it */
-                while (t > text && t[-1] != ' ' && t[-1] != '\t' && t[-1] != '\n')
-                    t--;
-                want[r * COLS + c] = c_strtod(t);
-            }
-            if (c + 1 < COLS)
-                *o++ = rnd() % 5 ? ' ' : '\t';
-        }
-        if (r % 11 == 5)
-            *o++ = ' ';
-        if (r % 13 == 8)
-            *o++ = '\r';
-        *o++ = '\n';
-    }
-    line_start[ROWS] = (size_t)(o - text);
-    k = rtq_number_parse_plain_rows(text, o, got, COLS, ROWS, &stop);
-    for (r = 0; r < k * COLS; r++)
-        bad += to_bits(got[r]) != to_bits(want[r]);
-    rtq_test_true(k == ROWS && stop == o && bad == 0, "parse_plain_rows reads a block of rows");
-    k = rtq_number_parse_plain_rows(text, o, got, COLS, 17, &stop);
-    rtq_test_true(k == 17 && stop == text + line_start[17], "parse_plain_rows stops at maxrows");
-    k = rtq_number_parse_plain_rows(text, o - 1, got, COLS, ROWS, &stop);
-    rtq_test_true(k == ROWS - 1 && stop == text + line_start[ROWS - 1],
-                  "a row not ended before e is not read");
-    for (b = 0; b < sizeof breakers / sizeof breakers[0]; b++) {
-        static char t2[sizeof text + 64];
-        size_t at = 100 + 37 * b, len = strlen(breakers[b]);
-        memcpy(t2, text, line_start[at]);
-        memcpy(t2 + line_start[at], breakers[b], len);
-        memcpy(t2 + line_start[at] + len, text + line_start[at],
-               line_start[ROWS] - line_start[at]);
-        k = rtq_number_parse_plain_rows(t2, t2 + line_start[ROWS] + len, got, COLS, ROWS, &stop);
-        if (k != at || stop != t2 + line_start[at])
-            fprintf(stderr, "  parse_plain_rows before \"%s\": %zu rows\n", breakers[b], k);
-        rtq_test_true(k == at && stop == t2 + line_start[at],
-                      "parse_plain_rows stops at a line that is not a plain row");
-    }
-}
-
 int main(void)
 {
     long n = sample_size();
@@ -722,7 +654,6 @@ int main(void)
     test_parse(n / 12);
     test_parse_cell();
     test_parse_plain();
-    test_parse_plain_rows();
     freelocale(c_loc);
     return rtq_test_summary();
 }
