@@ -294,10 +294,13 @@ static size_t grid_count(const double *g)
 static void write_frf(rtq_cli *cli, const frf_options *o, const rtq_vehicle *v, rtq_frf *w,
                       const selection *s)
 {
-    size_t ncol = 1 + 2 * s->no * s->nch, k = 1;
+    size_t ncol = 1 + 2 * s->no * s->nch, k = 1, no = rtq_vehicle_noutputs(v);
     char **names = calloc(ncol, sizeof *names), **units = calloc(ncol, sizeof *units);
-    double *row = malloc(ncol * sizeof *row);
-    double complex *H = malloc(rtq_vehicle_noutputs(v) * NCH * sizeof *H);
+    /* FRF_BATCH frequencies per rtq_frf_eval_many call (it solves them
+     * several at a time) and per rtq_cli_write */
+    enum { FRF_BATCH = 64 };
+    double *row = malloc(FRF_BATCH * ncol * sizeof *row), f[FRF_BATCH];
+    double complex *H = malloc(FRF_BATCH * no * NCH * sizeof *H);
     if (!names || !units || !row || !H)
         rtq_cli_fail(cli, RTQ_EXIT_IO, "out of memory");
     names[0] = strdup("f"), units[0] = strdup("Hz");
@@ -321,20 +324,26 @@ static void write_frf(rtq_cli *cli, const frf_options *o, const rtq_vehicle *v, 
     rtq_cli_open_output(cli, h);
     rtq_header_free(h);
     size_t nf = grid_count(o->freqs);
-    for (size_t j = 0; j < nf; j++) {
-        double f = o->freqs[0] + (double)j * o->freqs[2];
-        int st = rtq_frf_eval(w, f, H);
+    for (size_t j0 = 0; j0 < nf; j0 += FRF_BATCH) {
+        size_t nb = nf - j0 < FRF_BATCH ? nf - j0 : FRF_BATCH;
+        for (size_t j = 0; j < nb; j++)
+            f[j] = o->freqs[0] + (double)(j0 + j) * o->freqs[2];
+        int st = rtq_frf_eval_many(w, nb, f, H);
         if (st)
             rtq_cli_fail_status(cli, st);
-        row[0] = f;
-        k = 1;
-        for (size_t i = 0; i < s->no; i++)
-            for (size_t c = 0; c < s->nch; c++) {
-                double complex x = H[s->out[i] * NCH + s->ch[c]];
-                row[k++] = o->reim ? creal(x) : cabs(x);
-                row[k++] = o->reim ? cimag(x) : carg(x) * 180.0 / M_PI;
-            }
-        rtq_cli_write(cli, row, 1);
+        for (size_t j = 0; j < nb; j++) {
+            double *r = row + j * ncol;
+            const double complex *Hj = H + j * no * NCH;
+            r[0] = f[j];
+            k = 1;
+            for (size_t i = 0; i < s->no; i++)
+                for (size_t c = 0; c < s->nch; c++) {
+                    double complex x = Hj[s->out[i] * NCH + s->ch[c]];
+                    r[k++] = o->reim ? creal(x) : cabs(x);
+                    r[k++] = o->reim ? cimag(x) : carg(x) * 180.0 / M_PI;
+                }
+        }
+        rtq_cli_write(cli, row, nb);
     }
     free(row);
     free(H);

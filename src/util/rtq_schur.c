@@ -62,67 +62,226 @@ int rtq_schur_alloc(size_t n, const double *A, rtq_schur **out)
     return RTQ_SUCCESS;
 }
 
-/* c[0..m) += t[0..m) x. Interleaved complex and restrict let GCC's SLP
- * vectoriser (on at -O2) do each element as one 2-wide multiply-add. */
+/* The kernels below are written once for L lanes (always inlined, so
+ * that L is a constant in each caller: L = 1 is the interleaved complex
+ * vector, L = RTQ_SCHUR_LANES the lane layout of rtq_schur.h) and compiled
+ * twice, for the build's baseline and for AVX2, chosen when the program
+ * loads (target_clones, as rtq_modal_hqr.c). Both copies do the same
+ * element-wise multiplies and adds in the same order: no FMA target, and
+ * ISO C mode (-std=c17) contracts nothing, so the bits do not depend on
+ * the CPU (test_schur compares the lanes with the one-vector solve). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define RTQ_SCHUR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RTQ_SCHUR_CLONES
+#endif
+#define INLINE static inline __attribute__((always_inline))
+#define L_MAX RTQ_SCHUR_LANES
+
+/* The real or the imaginary parts of one element of a lane vector, the
+ * L = 4 lanes together: GCC's vector extension, element-wise operations
+ * (the same multiplies and adds as the scalar loops, lane by lane), one
+ * AVX register or two SSE2 ones; may_alias and aligned(8) to load and
+ * store it from double arrays. */
+typedef double lanes4 __attribute__((vector_size(4 * sizeof(double)), aligned(8), may_alias));
+#define PART(a, k, h) (*(lanes4 *)((a) + 2 * L_MAX * (k) + L_MAX * (h)))
+#define CPART(a, k, h) (*(const lanes4 *)((a) + 2 * L_MAX * (k) + L_MAX * (h)))
+_Static_assert(L_MAX == 4, "a lanes4 holds the real or imaginary parts of the lanes");
+
+/* y[k] += t[k] x, x the 2 L parts of one element */
+INLINE void axpy_l(size_t L, size_t m, const double *restrict t, const double *restrict x,
+                   double *restrict y)
+{
+    if (L == L_MAX) {
+        lanes4 xr = CPART(x, 0, 0), xi = CPART(x, 0, 1);
+        for (size_t k = 0; k < m; k++) {
+            PART(y, k, 0) += t[k] * xr;
+            PART(y, k, 1) += t[k] * xi;
+        }
+        return;
+    }
+    for (size_t k = 0; k < m; k++)
+        for (size_t p = 0; p < 2 * L; p++)
+            y[2 * L * k + p] += t[k] * x[p];
+}
+
+/* y[k] += t[k] x + u[k] z: both columns of a 2 x 2 block in one pass */
+INLINE void axpy2_l(size_t L, size_t m, const double *restrict t, const double *restrict x,
+                    const double *restrict u, const double *restrict z, double *restrict y)
+{
+    if (L == L_MAX) {
+        lanes4 xr = CPART(x, 0, 0), xi = CPART(x, 0, 1);
+        lanes4 zr = CPART(z, 0, 0), zi = CPART(z, 0, 1);
+        for (size_t k = 0; k < m; k++) {
+            PART(y, k, 0) += t[k] * xr + u[k] * zr;
+            PART(y, k, 1) += t[k] * xi + u[k] * zi;
+        }
+        return;
+    }
+    for (size_t k = 0; k < m; k++)
+        for (size_t p = 0; p < 2 * L; p++)
+            y[2 * L * k + p] += t[k] * x[p] + u[k] * z[p];
+}
+
+INLINE void dot_l(size_t L, size_t m, const double *restrict t, const double *restrict y,
+                  double *restrict x)
+{
+    if (L == L_MAX) {
+        lanes4 sr = {0}, si = {0};
+        for (size_t k = 0; k < m; k++) {
+            sr += t[k] * CPART(y, k, 0);
+            si += t[k] * CPART(y, k, 1);
+        }
+        PART(x, 0, 0) = sr, PART(x, 0, 1) = si;
+        return;
+    }
+    double s[2 * L_MAX] = {0};
+    for (size_t k = 0; k < m; k++)
+        for (size_t p = 0; p < 2 * L; p++)
+            s[p] += t[k] * y[2 * L * k + p];
+    for (size_t p = 0; p < 2 * L; p++)
+        x[p] = s[p];
+}
+
+/* (zr + i zi) / (ar + i ai) by the textbook formula: the operands are
+ * moderate here (|a| is at least the distance of the shift from the
+ * nearest eigenvalue, and below 1e150), so C's overflow-guarded division
+ * (__divdc3) is not needed. */
+INLINE void divide(double zr, double zi, double ar, double ai, double *xr, double *xi)
+{
+    double q = 1.0 / (ar * ar + ai * ai);
+    *xr = (zr * ar + zi * ai) * q;
+    *xi = (zi * ar - zr * ai) * q;
+}
+
+/* The first lane (+ 1) whose pivot re + i im is exactly 0, or 0 if none. */
+INLINE size_t singular_lane(size_t L, const double *re, const double *im)
+{
+    for (size_t p = 0; p < L; p++)
+        if (re[p] == 0 && im[p] == 0)
+            return p + 1;
+    return 0;
+}
+
+/* Row j alone (a 1 x 1 block): c_j / (shift - T_jj), then the solved
+ * unknown moves to the right-hand side of the rows above with +T
+ * ((shift I - T) has -T off the diagonal). Returns the first singular
+ * lane + 1, or 0. The lane loops have no branch, so that they vectorise. */
+INLINE size_t solve_row(size_t L, const rtq_schur *s, size_t j, const double *sr,
+                        const double *si, double *y)
+{
+    size_t n = s->n;
+    const double *T = s->T;
+    double *c = y + 2 * L * j, x[2 * L_MAX], ar[L_MAX];
+    for (size_t p = 0; p < L; p++) {
+        ar[p] = sr[p] - T[j * n + j];
+        divide(c[p], c[L + p], ar[p], si[p], &x[p], &x[L + p]);
+    }
+    for (size_t p = 0; p < 2 * L; p++)
+        c[p] = x[p];
+    axpy_l(L, j, T + j * n, x, y);
+    return singular_lane(L, ar, si);
+}
+
+/* Rows i = j - 1 and j (a 2 x 2 block of a complex pole pair) by Cramer's
+ * rule, which is forward stable for order 2 (N. J. Higham, Accuracy and
+ * Stability of Numerical Algorithms, 2nd ed., SIAM 2002, §1.10.1):
+ * [a b; e d] = shift I - [T_ii T_ij; T_ji T_jj]. */
+INLINE size_t solve_pair(size_t L, const rtq_schur *s, size_t j, const double *sr,
+                         const double *si, double *y)
+{
+    size_t n = s->n, i = j - 1;
+    const double *T = s->T;
+    double *ci = y + 2 * L * i, *cj = y + 2 * L * j, xi[2 * L_MAX], xj[2 * L_MAX];
+    double detr[L_MAX], deti[L_MAX];
+    double b = -T[j * n + i], e = -T[i * n + j], tii = T[i * n + i], tjj = T[j * n + j];
+    for (size_t p = 0; p < L; p++) {
+        double ar = sr[p] - tii, ai = si[p], dr = sr[p] - tjj, di = si[p];
+        detr[p] = (ar * dr - ai * di) - b * e, deti[p] = ar * di + ai * dr;
+        double cir = ci[p], cii = ci[L + p], cjr = cj[p], cji = cj[L + p];
+        divide((dr * cir - di * cii) - b * cjr, (dr * cii + di * cir) - b * cji, detr[p],
+               deti[p], &xi[p], &xi[L + p]);
+        divide((ar * cjr - ai * cji) - e * cir, (ar * cji + ai * cjr) - e * cii, detr[p],
+               deti[p], &xj[p], &xj[L + p]);
+    }
+    for (size_t p = 0; p < 2 * L; p++)
+        ci[p] = xi[p], cj[p] = xj[p];
+    axpy2_l(L, i, T + i * n, xi, T + j * n, xj, y);
+    return singular_lane(L, detr, deti);
+}
+
+/* Back substitution from the last row up; *row is the first row (from
+ * the bottom) where a lane was singular, *lane that lane + 1 (0: none). */
+INLINE void solve_l(size_t L, const rtq_schur *s, const double *sr, const double *si,
+                    double *y, size_t *row, size_t *lane)
+{
+    size_t n = s->n, k = n;
+    *lane = 0;
+    while (k > 0) {
+        size_t j = k - 1, bad;
+        if (j > 0 && s->T[(j - 1) * n + j] != 0) {
+            bad = solve_pair(L, s, j, sr, si, y);
+            k -= 2;
+        } else {
+            bad = solve_row(L, s, j, sr, si, y);
+            k -= 1;
+        }
+        if (bad && !*lane)
+            *row = j, *lane = bad;
+    }
+}
+
+RTQ_SCHUR_CLONES
 void rtq_schur_axpy(size_t m, const double *restrict t, double complex x,
                     double complex *restrict c)
 {
-    for (size_t i = 0; i < m; i++)
-        c[i] += t[i] * x;
+    double p[2] = {creal(x), cimag(x)};     /* C17 6.2.5: re, im pairs */
+    axpy_l(1, m, t, p, (double *)c);
 }
 
-/* c[0..m) += t[0..m) x + u[0..m) y: both columns of a 2 x 2 block in
- * one pass over c. */
-static void axpy2(size_t m, const double *restrict t, double complex x,
-                  const double *restrict u, double complex y, double complex *restrict c)
+RTQ_SCHUR_CLONES
+double complex rtq_schur_dot(size_t m, const double *restrict t,
+                             const double complex *restrict y)
 {
-    for (size_t i = 0; i < m; i++)
-        c[i] += t[i] * x + u[i] * y;
+    double x[2];
+    dot_l(1, m, t, (const double *)y, x);
+    return CMPLX(x[0], x[1]);
 }
 
-/* z / a by the textbook formula: the operands are moderate here (|a| is
- * at least the distance of the shift from the nearest eigenvalue, and
- * below 1e150), so C's overflow-guarded division (__divdc3) is not needed. */
-static double complex divide(double complex z, double complex a)
+RTQ_SCHUR_CLONES
+void rtq_schur_axpy_lanes(size_t m, const double *restrict t, const double *restrict x,
+                          double *restrict y)
 {
-    double ar = creal(a), ai = cimag(a), q = 1.0 / (ar * ar + ai * ai);
-    return ((creal(z) * ar + cimag(z) * ai) + I * (cimag(z) * ar - creal(z) * ai)) * q;
+    axpy_l(RTQ_SCHUR_LANES, m, t, x, y);
 }
 
-/* Back substitution from the last row up; a 2 x 2 block (T[j, j-1] != 0)
- * is solved by Cramer's rule, which is forward stable for order 2
- * (N. J. Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed.,
- * SIAM 2002, §1.10.1). */
+RTQ_SCHUR_CLONES
+void rtq_schur_dot_lanes(size_t m, const double *restrict t, const double *restrict y,
+                         double *restrict x)
+{
+    dot_l(RTQ_SCHUR_LANES, m, t, y, x);
+}
+
+RTQ_SCHUR_CLONES
 int rtq_schur_shifted_solve(const rtq_schur *s, double complex shift, double complex *c)
 {
-    size_t n = s->n, k = n;
-    const double *T = s->T;
-    while (k > 0) {
-        size_t j = k - 1;
-        if (j > 0 && T[(j - 1) * n + j] != 0) {
-            size_t i = j - 1;
-            double complex a = shift - T[i * n + i], b = -T[j * n + i];
-            double complex e = -T[i * n + j], d = shift - T[j * n + j];
-            double complex det = a * d - b * e;
-            if (det == 0)
-                return rtq_error(RTQ_ENUMERIC, "shifted Schur form is singular at %g%+gi "
-                                 "(rows %zu, %zu)", creal(shift), cimag(shift), i, j);
-            double complex xi = divide(d * c[i] - b * c[j], det);
-            double complex xj = divide(a * c[j] - e * c[i], det);
-            c[i] = xi, c[j] = xj;
-            /* (shift I - T) has -T off the diagonal: the solved unknowns
-             * move to the right-hand side with +T */
-            axpy2(i, T + i * n, xi, T + j * n, xj, c);
-            k -= 2;
-        } else {
-            double complex a = shift - T[j * n + j];
-            if (a == 0)
-                return rtq_error(RTQ_ENUMERIC, "shifted Schur form is singular at %g%+gi "
-                                 "(row %zu)", creal(shift), cimag(shift), j);
-            c[j] = divide(c[j], a);
-            rtq_schur_axpy(j, T + j * n, c[j], c);
-            k -= 1;
-        }
-    }
+    double sr = creal(shift), si = cimag(shift);
+    size_t row = 0, lane;
+    solve_l(1, s, &sr, &si, (double *)c, &row, &lane);
+    if (lane)
+        return rtq_error(RTQ_ENUMERIC, "shifted Schur form is singular at %g%+gi (row %zu)",
+                         sr, si, row);
+    return RTQ_SUCCESS;
+}
+
+RTQ_SCHUR_CLONES
+int rtq_schur_shifted_solve_lanes(const rtq_schur *s, const double *shift_re,
+                                  const double *shift_im, double *y)
+{
+    size_t row = 0, lane;
+    solve_l(RTQ_SCHUR_LANES, s, shift_re, shift_im, y, &row, &lane);
+    if (lane)
+        return rtq_error(RTQ_ENUMERIC, "shifted Schur form is singular at %g%+gi (row %zu)",
+                         shift_re[lane - 1], shift_im[lane - 1], row);
     return RTQ_SUCCESS;
 }

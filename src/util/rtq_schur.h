@@ -44,4 +44,30 @@ int rtq_schur_shifted_solve(const rtq_schur *s, double complex shift, double com
 void rtq_schur_axpy(size_t m, const double *restrict t, double complex x,
                     double complex *restrict c);
 
+/* Lanes: RTQ_SCHUR_LANES right-hand sides, each with its own shift, solved
+ * together, so that every element of T is loaded once for all of them and
+ * the inner loops run over lanes (vectors of 4 doubles) instead of the
+ * interleaved complex pairs. Layout of a lane vector of m elements: element
+ * k of lane p is y[2 L k + p] (real part) and y[2 L k + L + p] (imaginary
+ * part), L = RTQ_SCHUR_LANES. Each lane gets the same operations in the
+ * same order as the one-vector functions above, hence the same bits. */
+#define RTQ_SCHUR_LANES 4
+
+/* The lanes' shifts shift_re[p] + i shift_im[p]; RTQ_ENUMERIC if a lane's
+ * shifted form is exactly singular (the other lanes are still solved). */
+int rtq_schur_shifted_solve_lanes(const rtq_schur *s, const double *shift_re,
+                                  const double *shift_im, double *y);
+
+/* y[0..m) += t[0..m) x for every lane, x the 2 L parts of one element
+ * (x[p] real, x[L + p] imaginary). */
+void rtq_schur_axpy_lanes(size_t m, const double *restrict t, const double *restrict x,
+                          double *restrict y);
+
+/* x = sum_k t[k] y[k] for every lane (x: 2 L parts), summed in k order;
+ * rtq_schur_dot is the same for one interleaved complex vector. */
+void rtq_schur_dot_lanes(size_t m, const double *restrict t, const double *restrict y,
+                         double *restrict x);
+double complex rtq_schur_dot(size_t m, const double *restrict t,
+                             const double complex *restrict y);
+
 #endif

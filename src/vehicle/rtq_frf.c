@@ -29,16 +29,21 @@ typedef struct {
     double *Zv, *Zs;               /* m x N, ns x N: rows of Z^T D^-1 b per input row */
     double *Zq;                    /* nq x N: rows of D Z for the DOFs outputs read */
     size_t *q, nq;                 /* nq local DOF indices of Zq's rows */
-    double complex *y, *f;         /* N, m scratch */
+    double *y, *f;                 /* N, m lane vectors (rtq_schur.h), scratch */
 } schur_block;
 
 struct rtq_frf {
     const rtq_vehicle *v;
     rtq_vehicle_linear *lin;
     size_t n, nin, no, nw;
-    double complex *D, *X, *S;     /* a component's block of D (column-major), n x NCH,
-                                    * per element */
-    double complex *W;             /* nin x NCH: delayed unit input of each channel */
+    double complex *D;             /* a component's block of D (column-major) */
+    /* Per frequency of a batch (rtq_frf_eval_many solves up to
+     * RTQ_SCHUR_LANES together): X, S and E point into slot p of
+     * Xall, Sall and Eall (set_slot). */
+    double complex *X, *S;         /* n x NCH, per element */
+    double complex *E;             /* nw: the delays e^{i w x_i / v}; the delayed unit
+                                    * input of channel ch is E[i] at column (i, ch) */
+    double complex *Xall, *Sall, *Eall;
     size_t nused, chan[NCH];       /* the channels that act, in order */
     lapack_int *ipiv;
     int used[NCH];
@@ -52,8 +57,8 @@ struct rtq_frf {
     unsigned char *drives;         /* ncomp x NCH: channel k drives component */
     double complex *Xb;            /* a component's right-hand sides (its block: D) */
     /* the non-zero input terms of the solved channels, in the order the
-     * right-hand side sums them: X[k n + r] += (bk + i w bc) W[c, ch] */
-    struct input_term { size_t r, k, c, ch; double bk, bc; } *terms;
+     * right-hand side sums them: X[k n + r] += (bk + i w bc) E[i] */
+    struct input_term { size_t r, k, i; double bk, bc; } *terms;
     size_t nterms;
     schur_block *blocks;           /* ncomp */
     size_t *comp_of;               /* n: the component of each DOF */
@@ -79,7 +84,7 @@ void rtq_frf_free(rtq_frf *w)
     if (!w)
         return;
     rtq_vehicle_linear_free(w->lin);
-    free(w->D); free(w->X); free(w->S); free(w->W); free(w->ipiv); free(w->Hbuf);
+    free(w->D); free(w->Xall); free(w->Sall); free(w->Eall); free(w->ipiv); free(w->Hbuf);
     free(w->comp_dofs); free(w->comp_start); free(w->drives); free(w->Xb); free(w->terms);
     blocks_free(w);
     free(w->comp_of); free(w->need); free(w->need_list);
@@ -207,7 +212,7 @@ static int list_terms(rtq_frf *w)
                     if (b == 0 && bc == 0)
                         continue;
                     if (pass == 1)
-                        w->terms[w->nterms] = (struct input_term){r, k, c, ch, b, bc};
+                        w->terms[w->nterms] = (struct input_term){r, k, i, b, bc};
                     w->nterms++;
                 }
         count = w->nterms;
@@ -300,7 +305,8 @@ static int setup_block(rtq_frf *w, size_t c, const double *A, size_t NA, const s
     b->Zv = xcalloc(m * N, sizeof *b->Zv);
     b->Zs = xcalloc(ns * N, sizeof *b->Zs);
     b->Zq = xcalloc(m * N, sizeof *b->Zq);
-    b->y = xcalloc(N, sizeof *b->y), b->f = xcalloc(m, sizeof *b->f);
+    b->y = xcalloc(2 * RTQ_SCHUR_LANES * N, sizeof *b->y);
+    b->f = xcalloc(2 * RTQ_SCHUR_LANES * m, sizeof *b->f);
     if (!b->Zv || !b->Zs || !b->Zq || !b->y || !b->f)
         return -1;
     const double *Z = b->sf->Z, *d = b->sf->d;
@@ -351,6 +357,14 @@ static int setup_blocks(rtq_frf *w)
     return st;
 }
 
+/* Point X, S and E at frequency slot p of a batch. */
+static void set_slot(rtq_frf *w, size_t p)
+{
+    w->X = w->Xall + p * w->n * NCH;
+    w->S = w->Sall + p * w->lin->nel;
+    w->E = w->Eall + p * w->nw;
+}
+
 int rtq_frf_alloc(const rtq_vehicle *v, double speed, rtq_frf **out)
 {
     rtq_blas_serial();
@@ -367,20 +381,21 @@ int rtq_frf_alloc(const rtq_vehicle *v, double speed, rtq_frf **out)
     w->n = w->lin->n, w->nin = w->lin->nin, w->no = rtq_vehicle_noutputs(v);
     w->nw = rtq_vehicle_nwheelsets(v);
     w->D = xcalloc(w->n * w->n, sizeof *w->D);
-    w->X = xcalloc(w->n * NCH, sizeof *w->X);
-    w->S = xcalloc(w->lin->nel, sizeof *w->S);
-    w->W = xcalloc(w->nin * NCH, sizeof *w->W);
+    w->Xall = xcalloc(RTQ_SCHUR_LANES * w->n * NCH, sizeof *w->Xall);
+    w->Sall = xcalloc(RTQ_SCHUR_LANES * w->lin->nel, sizeof *w->Sall);
+    w->Eall = xcalloc(RTQ_SCHUR_LANES * w->nw, sizeof *w->Eall);
     w->ipiv = xcalloc(w->n, sizeof *w->ipiv);
     w->Hbuf = xcalloc(w->no * NCH, sizeof *w->Hbuf);
     w->comp_dofs = xcalloc(w->n, sizeof *w->comp_dofs);
     w->comp_start = xcalloc(w->n + 1, sizeof *w->comp_start);
     w->drives = xcalloc(w->n * NCH, sizeof *w->drives);
     w->Xb = xcalloc(w->n * NCH, sizeof *w->Xb);
-    if (!w->D || !w->X || !w->S || !w->W || !w->ipiv || !w->Hbuf || !w->comp_dofs ||
+    if (!w->D || !w->Xall || !w->Sall || !w->Eall || !w->ipiv || !w->Hbuf || !w->comp_dofs ||
         !w->comp_start || !w->drives || !w->Xb) {
         rtq_frf_free(w);
         return rtq_error(RTQ_ENOMEM, "out of memory");
     }
+    set_slot(w, 0);
     find_used(w);
     size_t *parent = xcalloc(w->n, sizeof *parent);
     if (!parent) {
@@ -413,7 +428,7 @@ static double complex element_stiffness(const rtq_vehicle_linear *l, size_t j, d
     return 1.0 / (1.0 / l->k[j] + 1.0 / (I * om * l->c[j]));
 }
 
-/* h . W[:, chan[k]]: an input row applied to the k-th solved channel. */
+/* h . W_ch, ch = chan[k]: an input row applied to the k-th solved channel. */
 static double complex input_dot(const rtq_frf *w, const double *h, size_t k)
 {
     size_t ch = w->chan[k];
@@ -421,21 +436,9 @@ static double complex input_dot(const rtq_frf *w, const double *h, size_t k)
     for (size_t i = 0; i < w->nw; i++) {
         size_t c = NCH * i + ch;
         if (h[c] != 0)
-            s += h[c] * w->W[c * NCH + ch];
+            s += h[c] * w->E[i];
     }
     return s;
-}
-
-/* row . y (row real, length N) */
-static double complex dot_row(size_t N, const double *row, const double complex *y)
-{
-    const double *p = (const double *)y;      /* C11 6.2.5: re, im pairs */
-    double sr = 0, si = 0;
-    for (size_t k = 0; k < N; k++) {
-        sr += row[k] * p[2 * k];
-        si += row[k] * p[2 * k + 1];
-    }
-    return sr + I * si;
 }
 
 /* Solve component c of D X = R in place of its rows of X (see solve):
@@ -493,80 +496,131 @@ static int use_schur(const rtq_frf *w, size_t c, double om)
     return om != 0 && w->blocks[c].sf != NULL;
 }
 
-/* Component c at om > 0 in first-order form (schur_block): for each
- * channel k that drives it, the right-hand side b(w) = B0 W + i w B1 W,
- * already summed over wheelsets (the delays), is taken to the Schur
- * basis, (i w I - T) y = Z^T D^-1 b is solved, and the DOFs the outputs
- * read are X = (D Z y)_q. On entry X holds (Bk + i w Bc) W_k at the
- * component's rows; its series elements add k_j g_j (h_j W) to the q'
- * rows and -(k_j/c_j) h_j W to their s rows (rtq_vehicle_state_matrix). */
-static int solve_schur(rtq_frf *w, size_t c, double om)
+/* y += t x for the nl lanes of the vector (1: interleaved complex;
+ * RTQ_SCHUR_LANES: the lane layout), and x = t . y. */
+static void lane_axpy(size_t nl, size_t N, const double *t, const double *x, double *y)
+{
+    if (nl == 1)
+        rtq_schur_axpy(N, t, CMPLX(x[0], x[1]), (double complex *)y);
+    else
+        rtq_schur_axpy_lanes(N, t, x, y);
+}
+
+static double complex lane_dot(size_t nl, size_t N, const double *t, const double *y,
+                               size_t p)
+{
+    if (nl == 1)
+        return rtq_schur_dot(N, t, (const double complex *)y);
+    double x[2 * RTQ_SCHUR_LANES];
+    rtq_schur_dot_lanes(N, t, y, x);
+    return CMPLX(x[p], x[RTQ_SCHUR_LANES + p]);
+}
+
+/* Component c in first-order form (schur_block) at the nb frequencies om
+ * of the batch (all > 0), one lane each (nb = 1: one interleaved vector;
+ * else RTQ_SCHUR_LANES lanes, those past nb solved at om[0] with a zero
+ * input and thrown away): for each channel k that drives it, the
+ * right-hand side b(w) = B0 W + i w B1 W, already summed over wheelsets
+ * (the delays), is taken to the Schur basis, (i w I - T) y = Z^T D^-1 b
+ * is solved, and the DOFs the outputs read are X = (D Z y)_q. On entry
+ * X holds (Bk + i w Bc) W_k at the component's rows; its series elements
+ * add k_j g_j (h_j W) to the q' rows and -(k_j/c_j) h_j W to their s rows
+ * (rtq_vehicle_state_matrix). Each lane gets the operations of nb = 1. */
+static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
 {
     const rtq_vehicle_linear *l = w->lin;
     schur_block *b = &w->blocks[c];
     const size_t *dof = w->comp_dofs + w->comp_start[c];
-    size_t n = w->n, N = b->N, m = b->m;
-    double complex *y = b->y, *f = b->f;
+    size_t n = w->n, N = b->N, m = b->m, nl = nb == 1 ? 1 : RTQ_SCHUR_LANES;
+    double *y = b->y, *f = b->f, hw[2 * RTQ_SCHUR_LANES], sr[RTQ_SCHUR_LANES],
+           si[RTQ_SCHUR_LANES];
+    for (size_t p = 0; p < nl; p++)
+        sr[p] = 0, si[p] = om[p < nb ? p : 0];
     int driven = 0;
     for (size_t k = 0; k < w->nused; k++)
         driven |= w->drives[c * NCH + w->chan[k]];
     for (size_t k = 0; k < w->nused; k++) {
         if (!w->drives[c * NCH + w->chan[k]] && (driven || k > 0))
             continue;
-        double complex *X = w->X + k * n;
-        for (size_t a = 0; a < m; a++)
-            f[a] = X[dof[a]];
-        memset(y, 0, N * sizeof *y);
+        memset(f, 0, 2 * nl * m * sizeof *f);
+        memset(y, 0, 2 * nl * N * sizeof *y);
+        for (size_t p = 0; p < nb; p++) {
+            set_slot(w, p);
+            for (size_t a = 0; a < m; a++) {
+                double complex x = w->X[k * n + dof[a]];
+                f[2 * nl * a + p] = creal(x), f[2 * nl * a + nl + p] = cimag(x);
+            }
+        }
         for (size_t t = 0; t < b->ns; t++) {
             size_t j = b->series[t];
-            double complex hw = input_dot(w, l->H + j * w->nin, k);
             const double *g = l->G + j * n;
+            memset(hw, 0, sizeof hw);
+            for (size_t p = 0; p < nb; p++) {
+                set_slot(w, p);
+                double complex h = input_dot(w, l->H + j * w->nin, k);
+                hw[p] = creal(h), hw[nl + p] = cimag(h);
+            }
             for (size_t a = 0; a < m; a++)
-                f[a] += l->k[j] * g[dof[a]] * hw;
-            rtq_schur_axpy(N, b->Zs + t * N, hw, y);
+                for (size_t p = 0; p < 2 * nl; p++)
+                    f[2 * nl * a + p] += l->k[j] * g[dof[a]] * hw[p];
+            lane_axpy(nl, N, b->Zs + t * N, hw, y);
         }
-        for (size_t a = 0; a < m; a++)
-            if (f[a] != 0)
-                rtq_schur_axpy(N, b->Zv + a * N, f[a], y);
-        if (rtq_schur_shifted_solve(b->sf, I * om, y))
+        for (size_t a = 0; a < m; a++) {
+            /* adding 0 to y, which starts at +0, changes no bit: skip it */
+            int any = 0;
+            for (size_t p = 0; p < 2 * nl; p++)
+                any |= f[2 * nl * a + p] != 0;
+            if (any)
+                lane_axpy(nl, N, b->Zv + a * N, f + 2 * nl * a, y);
+        }
+        int st = nl == 1 ? rtq_schur_shifted_solve(b->sf, CMPLX(sr[0], si[0]),
+                                                   (double complex *)y)
+                         : rtq_schur_shifted_solve_lanes(b->sf, sr, si, y);
+        if (st)
             return rtq_error(RTQ_ENUMERIC, "dynamic stiffness matrix is singular at %g rad/s "
-                             "(component of DOF %zu)", om, dof[0] + 1);
+                             "(component of DOF %zu)", om[0], dof[0] + 1);
         if (!w->drives[c * NCH + w->chan[k]])
             continue;               /* solved only to report a singular block */
-        for (size_t a = 0; a < m; a++)
-            X[dof[a]] = 0;
-        for (size_t t = 0; t < b->nq; t++)
-            X[dof[b->q[t]]] = dot_row(N, b->Zq + t * N, y);
+        for (size_t p = 0; p < nb; p++) {
+            set_slot(w, p);
+            double complex *X = w->X + k * n;
+            for (size_t a = 0; a < m; a++)
+                X[dof[a]] = 0;
+        }
+        for (size_t t = 0; t < b->nq; t++) {
+            if (nl == 1) {
+                w->X[k * n + dof[b->q[t]]] = lane_dot(1, N, b->Zq + t * N, y, 0);
+                continue;
+            }
+            double x[2 * RTQ_SCHUR_LANES];
+            rtq_schur_dot_lanes(N, b->Zq + t * N, y, x);
+            for (size_t p = 0; p < nb; p++)
+                w->Xall[p * n * NCH + k * n + dof[b->q[t]]] = CMPLX(x[p], x[nl + p]);
+        }
     }
     return RTQ_SUCCESS;
 }
 
-/* D X = R with D = K - w^2 M + i w C + sum_series S g^T g, solved one
- * connected component of the DOFs at a time: in first-order form through
- * its Schur form (solve_schur; its series elements then enter there, not
- * through S), or densely (solve_component). The
- * wheelbase delays are folded into the right-hand side first: channel ch
- * drives the model with the input vector W_ch (e^{i w x_i/v} at column
- * (i, ch), 0 elsewhere), so one solve per channel replaces one per
- * wheelset and channel:
+/* The right-hand sides of D X = R at om in the current slot: the delays
+ * E, the input terms, the element stiffnesses S and, for the components
+ * solved densely, the series elements' terms. The wheelbase delays are
+ * folded into the right-hand side: channel ch drives the model with the
+ * input vector W_ch (e^{i w x_i/v} at column (i, ch), 0 elsewhere), so one
+ * solve per channel replaces one per wheelset and channel:
  *     R_ch = (Bk + i w Bc + sum_series S g^T h) W_ch.
  * Every output is linear in (X_ch, W_ch), so the sum over wheelsets of
  * rtq_frf.h is exact. */
-static int solve(rtq_frf *w, double om)
+static void right_hand_sides(rtq_frf *w, double om)
 {
     const rtq_vehicle_linear *l = w->lin;
     size_t n = w->n, nin = w->nin, nr = w->nused;
     double v = l->speed;
-    memset(w->W, 0, nin * NCH * sizeof *w->W);
-    for (size_t i = 0; i < w->nw; i++) {
-        double complex delay = cexp(I * om * rtq_vehicle_wheelset_x(w->v, i) / v);
-        for (size_t ch = 0; ch < NCH; ch++)
-            w->W[(NCH * i + ch) * NCH + ch] = delay;
-    }
+    for (size_t i = 0; i < w->nw; i++)
+        w->E[i] = cexp(I * om * rtq_vehicle_wheelset_x(w->v, i) / v);
     memset(w->X, 0, n * NCH * sizeof *w->X);
     for (size_t t = 0; t < w->nterms; t++) {
         const struct input_term *e = &w->terms[t];
-        w->X[e->k * n + e->r] += (e->bk + I * om * e->bc) * w->W[e->c * NCH + e->ch];
+        w->X[e->k * n + e->r] += (e->bk + I * om * e->bc) * w->E[e->i];
     }
     for (size_t j = 0; j < l->nel; j++) {
         w->S[j] = element_stiffness(l, j, om);
@@ -578,10 +632,30 @@ static int solve(rtq_frf *w, double om)
                 for (size_t k = 0; k < nr; k++)
                     w->X[k * n + r] += w->S[j] * g[r] * input_dot(w, l->H + j * nin, k);
     }
-    if (nr == 0)
+}
+
+/* D X = R with D = K - w^2 M + i w C + sum_series S g^T g at the nb
+ * frequencies om of a batch (slots 0..nb; all > 0 when nb > 1), solved
+ * one connected component of the DOFs at a time: in first-order form
+ * through its Schur form, all frequencies together (solve_schur; its
+ * series elements then enter there, not through S), or densely, one
+ * frequency at a time (solve_component). */
+static int solve(rtq_frf *w, size_t nb, const double *om)
+{
+    for (size_t p = 0; p < nb; p++) {
+        set_slot(w, p);
+        right_hand_sides(w, om[p]);
+    }
+    if (w->nused == 0)
         return RTQ_SUCCESS;
     for (size_t c = 0; c < w->ncomp; c++) {
-        int st = use_schur(w, c, om) ? solve_schur(w, c, om) : solve_component(w, c, om);
+        int st = RTQ_SUCCESS;
+        if (use_schur(w, c, om[0]))
+            st = solve_schur(w, c, nb, om);
+        for (size_t p = 0; p < nb && !st && !use_schur(w, c, om[0]); p++) {
+            set_slot(w, p);
+            st = solve_component(w, c, om[p]);
+        }
         if (st)
             return st;
     }
@@ -617,8 +691,7 @@ static double complex wheel_force(const rtq_frf *w, size_t i, int axis, size_t k
     size_t a = axis == RTQ_DOF_Y ? 1 : 2;
     size_t ch = axis == RTQ_DOF_Y ? RTQ_CHANNEL_ALIGN : RTQ_CHANNEL_LEVEL;
     if (w->chan[k] == ch)
-        s += -om * om * rtq_vehicle_wheelset_rigid_mass(w->v, i) *
-             w->W[(NCH * i + ch) * NCH + ch];
+        s += -om * om * rtq_vehicle_wheelset_rigid_mass(w->v, i) * w->E[i];
     for (size_t j = 0; j < l->nel; j++) {
         double dir[3];
         int sign = rtq_vehicle_element_on_track(w->v, j, i, dir);
@@ -656,19 +729,54 @@ void rtq_frf_set_channels(rtq_frf *w, const int use[NCH])
         w->mask[ch] = use[ch] != 0;
 }
 
-int rtq_frf_eval(rtq_frf *w, double f, double complex *H)
+/* H at the nb frequencies f of a batch (nb = 1, or up to RTQ_SCHUR_LANES
+ * frequencies all > 0), H[p] of size no x NCH for f[p]. */
+static int eval_batch(rtq_frf *w, size_t nb, const double *f, double complex *H)
 {
-    if (!(f >= 0) || !isfinite(f))
-        return rtq_error(RTQ_EINVAL, "frequency must be >= 0 Hz (got %g)", f);
-    double om = 2.0 * M_PI * f;
-    int st = solve(w, om);
+    double om[RTQ_SCHUR_LANES];
+    for (size_t p = 0; p < nb; p++) {
+        if (!(f[p] >= 0) || !isfinite(f[p]))
+            return rtq_error(RTQ_EINVAL, "frequency must be >= 0 Hz (got %g)", f[p]);
+        om[p] = 2.0 * M_PI * f[p];
+    }
+    int st = solve(w, nb, om);
     if (st)
         return st;
-    memset(H, 0, w->no * NCH * sizeof *H);
-    for (size_t k = 0; k < w->nused; k++)
-        for (size_t o = 0; o < w->no; o++)
-            H[o * NCH + w->chan[k]] = output_value(w, o, k, om);
+    for (size_t p = 0; p < nb; p++) {
+        double complex *Hp = H + p * w->no * NCH;
+        set_slot(w, p);
+        memset(Hp, 0, w->no * NCH * sizeof *Hp);
+        for (size_t k = 0; k < w->nused; k++)
+            for (size_t o = 0; o < w->no; o++)
+                Hp[o * NCH + w->chan[k]] = output_value(w, o, k, om[p]);
+    }
     return RTQ_SUCCESS;
+}
+
+int rtq_frf_eval_many(rtq_frf *w, size_t nf, const double *f, double complex *H)
+{
+    for (size_t j = 0; j < nf;) {
+        size_t nb = 1;
+        while (f[j] > 0 && isfinite(f[j]) && nb < RTQ_SCHUR_LANES && j + nb < nf &&
+               f[j + nb] > 0 && isfinite(f[j + nb]))
+            nb++;
+        int st = eval_batch(w, nb, f + j, H + j * w->no * NCH);
+        /* a failing batch again one frequency at a time, for the first
+         * failing frequency's own status and message */
+        if (st && nb > 1)
+            for (size_t p = 0; p < nb; p++)
+                if ((st = eval_batch(w, 1, f + j + p, H + (j + p) * w->no * NCH)))
+                    break;
+        if (st)
+            return st;
+        j += nb;
+    }
+    return RTQ_SUCCESS;
+}
+
+int rtq_frf_eval(rtq_frf *w, double f, double complex *H)
+{
+    return rtq_frf_eval_many(w, 1, &f, H);
 }
 
 /* S[o] from the track PSD values g[ch] = G_ch(f/v), eq. 5-61. */

@@ -49,6 +49,13 @@ void rtq_frf_set_channels(rtq_frf *w, const int use[RTQ_NCHANNELS]);
  * the model. RTQ_ENUMERIC if the dynamic stiffness matrix is singular. */
 int rtq_frf_eval(rtq_frf *w, double f, double complex *H);
 
+/* The same at the nf frequencies f[j]: H[(j * noutputs + o) * RTQ_NCHANNELS
+ * + ch], bit for bit what nf calls of rtq_frf_eval give, several
+ * frequencies solved together (rtq_schur.h lanes: T is read once for all
+ * of them). On error the status and message of the first frequency whose
+ * rtq_frf_eval fails; H is then undefined. */
+int rtq_frf_eval_many(rtq_frf *w, size_t nf, const double *f, double complex *H);
+
 /* S[o] at f > 0 (Hz) for the track spectrum s evaluated at n = f/v (a
  * channel it lacks counts as 0). RTQ_EINVAL for f not > 0; the spectrum's
  * error outside a measured range (RTQ_EDATA). */
