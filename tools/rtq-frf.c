@@ -328,7 +328,7 @@ static void write_frf(rtq_cli *cli, const frf_options *o, const rtq_vehicle *v, 
         size_t nb = nf - j0 < FRF_BATCH ? nf - j0 : FRF_BATCH;
         for (size_t j = 0; j < nb; j++)
             f[j] = o->freqs[0] + (double)(j0 + j) * o->freqs[2];
-        int st = rtq_frf_eval_many(w, nb, f, H);
+        int st = rtq_frf_eval_grid(w, o->freqs[0], o->freqs[2], j0, nb, H);
         if (st)
             rtq_cli_fail_status(cli, st);
         for (size_t j = 0; j < nb; j++) {

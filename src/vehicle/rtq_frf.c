@@ -44,6 +44,8 @@ struct rtq_frf {
     double complex *E;             /* nw: the delays e^{i w x_i / v}; the delayed unit
                                     * input of channel ch is E[i] at column (i, ch) */
     double complex *Xall, *Sall, *Eall;
+    double complex *Egrid;         /* (RTQ_SCHUR_LANES + 1) x nw: rtq_frf_eval_grid's
+                                    * delays of a batch and its rotations */
     size_t nused, chan[NCH];       /* the channels that act, in order */
     lapack_int *ipiv;
     int used[NCH];
@@ -84,7 +86,7 @@ void rtq_frf_free(rtq_frf *w)
     if (!w)
         return;
     rtq_vehicle_linear_free(w->lin);
-    free(w->D); free(w->Xall); free(w->Sall); free(w->Eall); free(w->ipiv); free(w->Hbuf);
+    free(w->D); free(w->Xall); free(w->Sall); free(w->Eall); free(w->Egrid); free(w->ipiv); free(w->Hbuf);
     free(w->comp_dofs); free(w->comp_start); free(w->drives); free(w->Xb); free(w->terms);
     blocks_free(w);
     free(w->comp_of); free(w->need); free(w->need_list);
@@ -384,13 +386,14 @@ int rtq_frf_alloc(const rtq_vehicle *v, double speed, rtq_frf **out)
     w->Xall = xcalloc(RTQ_SCHUR_LANES * w->n * NCH, sizeof *w->Xall);
     w->Sall = xcalloc(RTQ_SCHUR_LANES * w->lin->nel, sizeof *w->Sall);
     w->Eall = xcalloc(RTQ_SCHUR_LANES * w->nw, sizeof *w->Eall);
+    w->Egrid = xcalloc((RTQ_SCHUR_LANES + 1) * w->nw, sizeof *w->Egrid);
     w->ipiv = xcalloc(w->n, sizeof *w->ipiv);
     w->Hbuf = xcalloc(w->no * NCH, sizeof *w->Hbuf);
     w->comp_dofs = xcalloc(w->n, sizeof *w->comp_dofs);
     w->comp_start = xcalloc(w->n + 1, sizeof *w->comp_start);
     w->drives = xcalloc(w->n * NCH, sizeof *w->drives);
     w->Xb = xcalloc(w->n * NCH, sizeof *w->Xb);
-    if (!w->D || !w->Xall || !w->Sall || !w->Eall || !w->ipiv || !w->Hbuf || !w->comp_dofs ||
+    if (!w->D || !w->Xall || !w->Sall || !w->Eall || !w->Egrid || !w->ipiv || !w->Hbuf || !w->comp_dofs ||
         !w->comp_start || !w->drives || !w->Xb) {
         rtq_frf_free(w);
         return rtq_error(RTQ_ENOMEM, "out of memory");
@@ -601,8 +604,16 @@ static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
     return RTQ_SUCCESS;
 }
 
+/* E[i] = e^{i w x_i / v}, the delay of each wheelset at om. */
+static void delays(const rtq_frf *w, double om, double complex *E)
+{
+    double v = w->lin->speed;
+    for (size_t i = 0; i < w->nw; i++)
+        E[i] = cexp(I * om * rtq_vehicle_wheelset_x(w->v, i) / v);
+}
+
 /* The right-hand sides of D X = R at om in the current slot: the delays
- * E, the input terms, the element stiffnesses S and, for the components
+ * E (given: nw values to take instead), the input terms, the element stiffnesses S and, for the components
  * solved densely, the series elements' terms. The wheelbase delays are
  * folded into the right-hand side: channel ch drives the model with the
  * input vector W_ch (e^{i w x_i/v} at column (i, ch), 0 elsewhere), so one
@@ -610,14 +621,15 @@ static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
  *     R_ch = (Bk + i w Bc + sum_series S g^T h) W_ch.
  * Every output is linear in (X_ch, W_ch), so the sum over wheelsets of
  * rtq_frf.h is exact. */
-static void right_hand_sides(rtq_frf *w, double om)
+static void right_hand_sides(rtq_frf *w, double om, const double complex *given)
 {
     const rtq_vehicle_linear *l = w->lin;
     size_t n = w->n, nin = w->nin, nr = w->nused;
-    double v = l->speed;
-    for (size_t i = 0; i < w->nw; i++)
-        w->E[i] = cexp(I * om * rtq_vehicle_wheelset_x(w->v, i) / v);
-    memset(w->X, 0, n * NCH * sizeof *w->X);
+    if (given)
+        memcpy(w->E, given, w->nw * sizeof *w->E);
+    else
+        delays(w, om, w->E);
+    memset(w->X, 0, n * nr * sizeof *w->X);
     for (size_t t = 0; t < w->nterms; t++) {
         const struct input_term *e = &w->terms[t];
         w->X[e->k * n + e->r] += (e->bk + I * om * e->bc) * w->E[e->i];
@@ -640,11 +652,11 @@ static void right_hand_sides(rtq_frf *w, double om)
  * through its Schur form, all frequencies together (solve_schur; its
  * series elements then enter there, not through S), or densely, one
  * frequency at a time (solve_component). */
-static int solve(rtq_frf *w, size_t nb, const double *om)
+static int solve(rtq_frf *w, size_t nb, const double *om, const double complex *given)
 {
     for (size_t p = 0; p < nb; p++) {
         set_slot(w, p);
-        right_hand_sides(w, om[p]);
+        right_hand_sides(w, om[p], given ? given + p * w->nw : NULL);
     }
     if (w->nused == 0)
         return RTQ_SUCCESS;
@@ -730,8 +742,10 @@ void rtq_frf_set_channels(rtq_frf *w, const int use[NCH])
 }
 
 /* H at the nb frequencies f of a batch (nb = 1, or up to RTQ_SCHUR_LANES
- * frequencies all > 0), H[p] of size no x NCH for f[p]. */
-static int eval_batch(rtq_frf *w, size_t nb, const double *f, double complex *H)
+ * frequencies all > 0), H[p] of size no x NCH for f[p]; E: NULL, or the
+ * nb x nw delays to use. */
+static int eval_batch(rtq_frf *w, size_t nb, const double *f, const double complex *E,
+                      double complex *H)
 {
     double om[RTQ_SCHUR_LANES];
     for (size_t p = 0; p < nb; p++) {
@@ -739,7 +753,7 @@ static int eval_batch(rtq_frf *w, size_t nb, const double *f, double complex *H)
             return rtq_error(RTQ_EINVAL, "frequency must be >= 0 Hz (got %g)", f[p]);
         om[p] = 2.0 * M_PI * f[p];
     }
-    int st = solve(w, nb, om);
+    int st = solve(w, nb, om, E);
     if (st)
         return st;
     for (size_t p = 0; p < nb; p++) {
@@ -753,23 +767,77 @@ static int eval_batch(rtq_frf *w, size_t nb, const double *f, double complex *H)
     return RTQ_SUCCESS;
 }
 
-int rtq_frf_eval_many(rtq_frf *w, size_t nf, const double *f, double complex *H)
+/* H at the nf frequencies f (E: NULL, or their nf x nw delays), in
+ * batches of up to RTQ_SCHUR_LANES frequencies > 0 (f = 0 alone). */
+static int eval_list(rtq_frf *w, size_t nf, const double *f, const double complex *E,
+                     double complex *H)
 {
     for (size_t j = 0; j < nf;) {
         size_t nb = 1;
         while (f[j] > 0 && isfinite(f[j]) && nb < RTQ_SCHUR_LANES && j + nb < nf &&
                f[j + nb] > 0 && isfinite(f[j + nb]))
             nb++;
-        int st = eval_batch(w, nb, f + j, H + j * w->no * NCH);
+        const double complex *Ej = E ? E + j * w->nw : NULL;
+        int st = eval_batch(w, nb, f + j, Ej, H + j * w->no * NCH);
         /* a failing batch again one frequency at a time, for the first
          * failing frequency's own status and message */
         if (st && nb > 1)
             for (size_t p = 0; p < nb; p++)
-                if ((st = eval_batch(w, 1, f + j + p, H + (j + p) * w->no * NCH)))
+                if ((st = eval_batch(w, 1, f + j + p, Ej ? Ej + p * w->nw : NULL,
+                                     H + (j + p) * w->no * NCH)))
                     break;
         if (st)
             return st;
         j += nb;
+    }
+    return RTQ_SUCCESS;
+}
+
+int rtq_frf_eval_many(rtq_frf *w, size_t nf, const double *f, double complex *H)
+{
+    return eval_list(w, nf, f, NULL, H);
+}
+
+/* E[i] *= r[i]: (a + i b)(c + i d) = (ac - bd) + i (ad + bc), written out
+ * (no C99 Annex G recovery of infinities: all values are on the unit
+ * circle). */
+static void rotate(size_t nw, double complex *E, const double complex *r)
+{
+    for (size_t i = 0; i < nw; i++) {
+        double a = creal(E[i]), b = cimag(E[i]), c = creal(r[i]), d = cimag(r[i]);
+        E[i] = CMPLX(a * c - b * d, a * d + b * c);
+    }
+}
+
+int rtq_frf_eval_grid(rtq_frf *w, double f0, double df, size_t j0, size_t nf,
+                      double complex *H)
+{
+    if (!(f0 >= 0) || !isfinite(f0) || !(df > 0) || !isfinite(df))
+        return rtq_error(RTQ_EINVAL, "frequency grid needs f0 >= 0 and step > 0 Hz (got %g, "
+                         "%g)", f0, df);
+    size_t nw = w->nw, L = RTQ_SCHUR_LANES, j = j0 - j0 % RTQ_FRF_ANCHOR;
+    double complex *E = w->Egrid, *r = w->Egrid + L * nw;
+    double f[RTQ_SCHUR_LANES];
+    delays(w, 2.0 * M_PI * df, r);
+    delays(w, 2.0 * M_PI * (f0 + (double)j * df), E);
+    for (; j < j0; j++)
+        rotate(nw, E, r);
+    for (size_t q = 0; q < nf; q += L) {
+        size_t nb = nf - q < L ? nf - q : L;
+        for (size_t p = 0; p < nb; p++, j++) {
+            double complex *Ep = E + p * nw;
+            f[p] = f0 + (double)j * df;
+            if (p > 0)
+                memcpy(Ep, Ep - nw, nw * sizeof *Ep);
+            if (j % RTQ_FRF_ANCHOR == 0)
+                delays(w, 2.0 * M_PI * f[p], Ep);
+            else if (p > 0 || q > 0)
+                rotate(nw, Ep, r);
+        }
+        int st = eval_list(w, nb, f, E, H + q * w->no * NCH);
+        if (st)
+            return st;
+        memcpy(E, E + (nb - 1) * nw, nw * sizeof *E);   /* the last, for the next */
     }
     return RTQ_SUCCESS;
 }

@@ -56,6 +56,22 @@ int rtq_frf_eval(rtq_frf *w, double f, double complex *H);
  * rtq_frf_eval fails; H is then undefined. */
 int rtq_frf_eval_many(rtq_frf *w, size_t nf, const double *f, double complex *H);
 
+/* The same on the grid f_j = f0 + j df (the expression as written), j =
+ * j0 .. j0 + nf - 1: H[((j - j0) * noutputs + o) * RTQ_NCHANNELS + ch].
+ * The delays e^{i w_j x_i/v} are taken by rotation, e_j = e_{j-1}
+ * e^{i (2 pi df) x_i/v}, afresh (cexp) at every j that is a multiple of
+ * RTQ_FRF_ANCHOR: at those j, H is rtq_frf_eval's bit for bit; between
+ * them each delay differs from cexp by at most about 3.3 k eps after k
+ * rotations (k < RTQ_FRF_ANCHOR; one rounded complex product each,
+ * Brent, Percival and Zimmermann, Math. Comp. 76 (2007) 1469-1481, plus
+ * r's own rounding) — below 1e-14, of the order of the rounding of w x/v
+ * itself — and the outputs by as much relative to their size. The result
+ * does not depend on how a grid is split into calls. RTQ_EINVAL for
+ * f0 < 0 or df <= 0; otherwise as rtq_frf_eval_many. */
+#define RTQ_FRF_ANCHOR 16
+int rtq_frf_eval_grid(rtq_frf *w, double f0, double df, size_t j0, size_t nf,
+                      double complex *H);
+
 /* S[o] at f > 0 (Hz) for the track spectrum s evaluated at n = f/v (a
  * channel it lacks counts as 0). RTQ_EINVAL for f not > 0; the spectrum's
  * error outside a measured range (RTQ_EDATA). */
