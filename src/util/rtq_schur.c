@@ -163,36 +163,42 @@ INLINE size_t singular_lane(size_t L, const double *re, const double *im)
     return 0;
 }
 
-/* Row j alone (a 1 x 1 block): c_j / (shift - T_jj), then the solved
- * unknown moves to the right-hand side of the rows above with +T
- * ((shift I - T) has -T off the diagonal). Returns the first singular
- * lane + 1, or 0. The lane loops have no branch, so that they vectorise. */
-INLINE size_t solve_row(size_t L, const rtq_schur *s, size_t j, const double *sr,
+/* A solved diagonal block of T: rows lo .. lo + size - 1 (size 1, or 2
+ * for a complex pole pair), its unknowns x (and z, the second), 2 L parts
+ * each. */
+typedef struct {
+    size_t lo, size;
+    double x[2 * L_MAX], z[2 * L_MAX];
+} block;
+
+/* Row j alone (a 1 x 1 block): c_j / (shift - T_jj). Returns the first
+ * singular lane + 1, or 0. The lane loops have no branch, so that they
+ * vectorise. */
+INLINE size_t solve_row(size_t L, const rtq_schur *s, block *bk, const double *sr,
                         const double *si, double *y)
 {
-    size_t n = s->n;
+    size_t n = s->n, j = bk->lo;
     const double *T = s->T;
-    double *c = y + 2 * L * j, x[2 * L_MAX], ar[L_MAX];
+    double *c = y + 2 * L * j, ar[L_MAX];
     for (size_t p = 0; p < L; p++) {
         ar[p] = sr[p] - T[j * n + j];
-        divide(c[p], c[L + p], ar[p], si[p], &x[p], &x[L + p]);
+        divide(c[p], c[L + p], ar[p], si[p], &bk->x[p], &bk->x[L + p]);
     }
     for (size_t p = 0; p < 2 * L; p++)
-        c[p] = x[p];
-    axpy_l(L, j, T + j * n, x, y);
+        c[p] = bk->x[p];
     return singular_lane(L, ar, si);
 }
 
-/* Rows i = j - 1 and j (a 2 x 2 block of a complex pole pair) by Cramer's
+/* Rows i and j = i + 1 (a 2 x 2 block of a complex pole pair) by Cramer's
  * rule, which is forward stable for order 2 (N. J. Higham, Accuracy and
  * Stability of Numerical Algorithms, 2nd ed., SIAM 2002, §1.10.1):
  * [a b; e d] = shift I - [T_ii T_ij; T_ji T_jj]. */
-INLINE size_t solve_pair(size_t L, const rtq_schur *s, size_t j, const double *sr,
+INLINE size_t solve_pair(size_t L, const rtq_schur *s, block *bk, const double *sr,
                          const double *si, double *y)
 {
-    size_t n = s->n, i = j - 1;
+    size_t n = s->n, i = bk->lo, j = i + 1;
     const double *T = s->T;
-    double *ci = y + 2 * L * i, *cj = y + 2 * L * j, xi[2 * L_MAX], xj[2 * L_MAX];
+    double *ci = y + 2 * L * i, *cj = y + 2 * L * j, *xi = bk->x, *xj = bk->z;
     double detr[L_MAX], deti[L_MAX];
     double b = -T[j * n + i], e = -T[i * n + j], tii = T[i * n + i], tjj = T[j * n + j];
     for (size_t p = 0; p < L; p++) {
@@ -206,28 +212,110 @@ INLINE size_t solve_pair(size_t L, const rtq_schur *s, size_t j, const double *s
     }
     for (size_t p = 0; p < 2 * L; p++)
         ci[p] = xi[p], cj[p] = xj[p];
-    axpy2_l(L, i, T + i * n, xi, T + j * n, xj, y);
     return singular_lane(L, detr, deti);
 }
 
-/* Back substitution from the last row up; *row is the first row (from
- * the bottom) where a lane was singular, *lane that lane + 1 (0: none). */
+/* The solved unknowns move to the right-hand side of rows [r0, r1) with
+ * +T ((shift I - T) has -T off the diagonal). */
+INLINE void add_block(size_t L, const rtq_schur *s, const block *bk, size_t r0, size_t r1,
+                      double *y)
+{
+    const double *t = s->T + bk->lo * s->n + r0;
+    if (bk->size == 2)
+        axpy2_l(L, r1 - r0, t, bk->x, t + s->n, bk->z, y + 2 * L * r0);
+    else
+        axpy_l(L, r1 - r0, t, bk->x, y + 2 * L * r0);
+}
+
+/* y[k] += (block a's terms), then y[k] += (block b's terms), for k < m,
+ * in one pass over y: the additions of add_block(a) then add_block(b) in
+ * their order, with half the loads and stores of y. sa, sb: the blocks'
+ * sizes, constants in each call (fused_pass). */
+INLINE void fused_l(size_t L, size_t m, size_t sa, size_t sb, const double *restrict ta,
+                    const double *restrict ua, const double *restrict xa,
+                    const double *restrict za, const double *restrict tb,
+                    const double *restrict ub, const double *restrict xb,
+                    const double *restrict zb, double *restrict y)
+{
+    if (L == L_MAX) {
+        lanes4 axr = CPART(xa, 0, 0), axi = CPART(xa, 0, 1);
+        lanes4 azr = CPART(za, 0, 0), azi = CPART(za, 0, 1);
+        lanes4 bxr = CPART(xb, 0, 0), bxi = CPART(xb, 0, 1);
+        lanes4 bzr = CPART(zb, 0, 0), bzi = CPART(zb, 0, 1);
+        for (size_t k = 0; k < m; k++) {
+            lanes4 r = PART(y, k, 0), i = PART(y, k, 1);
+            if (sa == 2)
+                r += ta[k] * axr + ua[k] * azr, i += ta[k] * axi + ua[k] * azi;
+            else
+                r += ta[k] * axr, i += ta[k] * axi;
+            if (sb == 2)
+                r += tb[k] * bxr + ub[k] * bzr, i += tb[k] * bxi + ub[k] * bzi;
+            else
+                r += tb[k] * bxr, i += tb[k] * bxi;
+            PART(y, k, 0) = r, PART(y, k, 1) = i;
+        }
+        return;
+    }
+    for (size_t k = 0; k < m; k++)
+        for (size_t p = 0; p < 2 * L; p++) {
+            double v = y[2 * L * k + p];
+            if (sa == 2)
+                v += ta[k] * xa[p] + ua[k] * za[p];
+            else
+                v += ta[k] * xa[p];
+            if (sb == 2)
+                v += tb[k] * xb[p] + ub[k] * zb[p];
+            else
+                v += tb[k] * xb[p];
+            y[2 * L * k + p] = v;
+        }
+}
+
+/* add_block(a) then add_block(b) on rows [0, m) (fused_l) */
+INLINE void fused_pass(size_t L, const rtq_schur *s, const block *a, const block *b,
+                       size_t m, double *y)
+{
+    size_t n = s->n;
+    const double *ta = s->T + a->lo * n, *tb = s->T + b->lo * n;
+#define FUSED(SA, SB) fused_l(L, m, SA, SB, ta, ta + n, a->x, a->z, tb, tb + n, b->x, b->z, y)
+    if (a->size == 2 && b->size == 2)
+        FUSED(2, 2);
+    else if (a->size == 2)
+        FUSED(2, 1);
+    else if (b->size == 2)
+        FUSED(1, 2);
+    else
+        FUSED(1, 1);
+#undef FUSED
+}
+
+/* Back substitution from the last row up, a diagonal block at a time;
+ * the updates of two consecutive blocks on the rows above them share one
+ * pass (the first block's update reaches the second block's rows first,
+ * alone). *row is the first row (from the bottom) where a lane was
+ * singular, *lane that lane + 1 (0: none). */
 INLINE void solve_l(size_t L, const rtq_schur *s, const double *sr, const double *si,
                     double *y, size_t *row, size_t *lane)
 {
     size_t n = s->n, k = n;
+    block two[2], *pending = NULL;
     *lane = 0;
     while (k > 0) {
-        size_t j = k - 1, bad;
-        if (j > 0 && s->T[(j - 1) * n + j] != 0) {
-            bad = solve_pair(L, s, j, sr, si, y);
-            k -= 2;
-        } else {
-            bad = solve_row(L, s, j, sr, si, y);
-            k -= 1;
-        }
+        block *bk = pending == &two[0] ? &two[1] : &two[0];
+        size_t j = k - 1;
+        bk->size = j > 0 && s->T[(j - 1) * n + j] != 0 ? 2 : 1;
+        bk->lo = k - bk->size;
+        if (pending)
+            add_block(L, s, pending, bk->lo, k, y);
+        size_t bad = bk->size == 2 ? solve_pair(L, s, bk, sr, si, y)
+                                   : solve_row(L, s, bk, sr, si, y);
         if (bad && !*lane)
             *row = j, *lane = bad;
+        if (pending)
+            fused_pass(L, s, pending, bk, bk->lo, y), pending = NULL;
+        else
+            pending = bk;
+        k = bk->lo;
     }
 }
 

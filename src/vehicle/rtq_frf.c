@@ -66,6 +66,11 @@ struct rtq_frf {
     size_t *comp_of;               /* n: the component of each DOF */
     unsigned char *need;           /* n: whether an output reads X at the DOF */
     size_t *need_list, nneed;      /* those DOFs, ascending */
+    /* each output's kind and, for a motion output, its row's non-zeros
+     * among need_list, in that order: row_dot without the scan */
+    struct output_plan { rtq_vehicle_output_kind kind; size_t start, count; } *plans;
+    size_t *plan_r;
+    double *plan_g;
     const rtq_spectrum *psd;       /* band-variance integrand state */
     size_t out;
 };
@@ -90,6 +95,7 @@ void rtq_frf_free(rtq_frf *w)
     free(w->comp_dofs); free(w->comp_start); free(w->drives); free(w->Xb); free(w->terms);
     blocks_free(w);
     free(w->comp_of); free(w->need); free(w->need_list);
+    free(w->plans); free(w->plan_r); free(w->plan_g);
     free(w);
 }
 
@@ -359,6 +365,30 @@ static int setup_blocks(rtq_frf *w)
     return st;
 }
 
+/* w->plans from the outputs' definitions (after find_needed). */
+static int plan_outputs(rtq_frf *w)
+{
+    w->plans = xcalloc(w->no, sizeof *w->plans);
+    w->plan_r = xcalloc(w->no * w->nneed, sizeof *w->plan_r);
+    w->plan_g = xcalloc(w->no * w->nneed, sizeof *w->plan_g);
+    if (!w->plans || !w->plan_r || !w->plan_g)
+        return -1;
+    size_t count = 0;
+    for (size_t o = 0; o < w->no; o++) {
+        struct output_plan *pl = &w->plans[o];
+        const double *row;
+        rtq_vehicle_output_info(w->v, o, &pl->kind, &row);
+        pl->start = count;
+        for (size_t t = 0; pl->kind.quantity <= RTQ_Q_ACCELERATION && t < w->nneed; t++) {
+            size_t r = w->need_list[t];
+            if (row[r] != 0)
+                w->plan_r[count] = r, w->plan_g[count++] = row[r];
+        }
+        pl->count = count - pl->start;
+    }
+    return 0;
+}
+
 /* Point X, S and E at frequency slot p of a batch. */
 static void set_slot(rtq_frf *w, size_t p)
 {
@@ -412,7 +442,7 @@ int rtq_frf_alloc(const rtq_vehicle *v, double speed, rtq_frf **out)
         if (w->used[ch])
             w->chan[w->nused++] = (size_t)ch;
     }
-    if (list_terms(w) || setup_blocks(w)) {
+    if (list_terms(w) || setup_blocks(w) || plan_outputs(w)) {
         rtq_frf_free(w);
         return rtq_error(RTQ_ENOMEM, "out of memory");
     }
@@ -718,15 +748,24 @@ static double complex wheel_force(const rtq_frf *w, size_t i, int axis, size_t k
     return s;
 }
 
+/* row . X[:, k] for a motion output's plan: row_dot's sum, term for term */
+static double complex plan_dot(const rtq_frf *w, const struct output_plan *pl, size_t k)
+{
+    const double complex *X = w->X + k * w->n;
+    double complex s = 0;
+    for (size_t t = pl->start; t < pl->start + pl->count; t++)
+        s += w->plan_g[t] * X[w->plan_r[t]];
+    return s;
+}
+
 static double complex output_value(const rtq_frf *w, size_t o, size_t k, double om)
 {
-    rtq_vehicle_output_kind kind;
-    const double *row;
-    rtq_vehicle_output_info(w->v, o, &kind, &row);
+    const struct output_plan *pl = &w->plans[o];
+    rtq_vehicle_output_kind kind = pl->kind;
     switch (kind.quantity) {
-    case RTQ_Q_DISPLACEMENT: return row_dot(w, row, k);
-    case RTQ_Q_VELOCITY: return I * om * row_dot(w, row, k);
-    case RTQ_Q_ACCELERATION: return -om * om * row_dot(w, row, k);
+    case RTQ_Q_DISPLACEMENT: return plan_dot(w, pl, k);
+    case RTQ_Q_VELOCITY: return I * om * plan_dot(w, pl, k);
+    case RTQ_Q_ACCELERATION: return -om * om * plan_dot(w, pl, k);
     case RTQ_Q_DEFLECTION: return deflection(w, (size_t)kind.element, k);
     case RTQ_Q_FORCE: return w->S[kind.element] * deflection(w, (size_t)kind.element, k);
     case RTQ_Q_WHEEL_RAIL_FORCE:
