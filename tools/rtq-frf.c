@@ -296,10 +296,11 @@ static void write_frf(rtq_cli *cli, const frf_options *o, const rtq_vehicle *v, 
 {
     size_t ncol = 1 + 2 * s->no * s->nch, k = 1, no = rtq_vehicle_noutputs(v);
     char **names = calloc(ncol, sizeof *names), **units = calloc(ncol, sizeof *units);
-    /* FRF_BATCH frequencies per rtq_frf_eval_many call (it solves them
-     * several at a time) and per rtq_cli_write */
-    enum { FRF_BATCH = 64 };
-    double *row = malloc(FRF_BATCH * ncol * sizeof *row), f[FRF_BATCH];
+    /* FRF_BATCH frequencies per rtq_frf_eval_grid call (it solves them
+     * several at a time), WRITE_ROWS rows per rtq_cli_write: blocks that
+     * large go to the file without a copy in the writer's buffer */
+    enum { FRF_BATCH = 64, WRITE_ROWS = 1024 };
+    double *row = malloc(WRITE_ROWS * ncol * sizeof *row);
     double complex *H = malloc(FRF_BATCH * no * NCH * sizeof *H);
     if (!names || !units || !row || !H)
         rtq_cli_fail(cli, RTQ_EXIT_IO, "out of memory");
@@ -323,18 +324,16 @@ static void write_frf(rtq_cli *cli, const frf_options *o, const rtq_vehicle *v, 
     set_columns(cli, h, ncol, names, units);
     rtq_cli_open_output(cli, h);
     rtq_header_free(h);
-    size_t nf = grid_count(o->freqs);
+    size_t nf = grid_count(o->freqs), nrow = 0;
     for (size_t j0 = 0; j0 < nf; j0 += FRF_BATCH) {
         size_t nb = nf - j0 < FRF_BATCH ? nf - j0 : FRF_BATCH;
-        for (size_t j = 0; j < nb; j++)
-            f[j] = o->freqs[0] + (double)(j0 + j) * o->freqs[2];
         int st = rtq_frf_eval_grid(w, o->freqs[0], o->freqs[2], j0, nb, H);
         if (st)
             rtq_cli_fail_status(cli, st);
         for (size_t j = 0; j < nb; j++) {
-            double *r = row + j * ncol;
+            double *r = row + nrow++ * ncol;
             const double complex *Hj = H + j * no * NCH;
-            r[0] = f[j];
+            r[0] = o->freqs[0] + (double)(j0 + j) * o->freqs[2];
             k = 1;
             for (size_t i = 0; i < s->no; i++)
                 for (size_t c = 0; c < s->nch; c++) {
@@ -343,7 +342,10 @@ static void write_frf(rtq_cli *cli, const frf_options *o, const rtq_vehicle *v, 
                     r[k++] = o->reim ? cimag(x) : carg(x) * 180.0 / M_PI;
                 }
         }
-        rtq_cli_write(cli, row, nb);
+        if (nrow == WRITE_ROWS || j0 + nb == nf) {
+            rtq_cli_write(cli, row, nrow);
+            nrow = 0;
+        }
     }
     free(row);
     free(H);
