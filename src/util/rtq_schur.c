@@ -69,11 +69,14 @@ int rtq_schur_alloc(size_t n, const double *A, rtq_schur **out)
  * loads (target_clones, as rtq_modal_hqr.c). Both copies do the same
  * element-wise multiplies and adds in the same order: no FMA target, and
  * ISO C mode (-std=c17) contracts nothing, so the bits do not depend on
- * the CPU (test_schur compares the lanes with the one-vector solve). */
+ * the CPU (test_schur compares the lanes with the one-vector solve,
+ * test_schur_clones the dispatched copy with a baseline-only one). */
+#ifndef RTQ_SCHUR_CLONES           /* test_schur_clones.c: a baseline-only copy */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define RTQ_SCHUR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define RTQ_SCHUR_CLONES
+#endif
 #endif
 #define INLINE static inline __attribute__((always_inline))
 #define L_MAX RTQ_SCHUR_LANES

@@ -5,6 +5,7 @@
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "rtq_error.h"
 #include "rtq_frf.h"
@@ -515,6 +516,76 @@ static void test_track(void)
     rtq_psdmodel_free(m);
 }
 
+/* rtq_frf_eval_many (4 frequencies per batch, rtq_schur lanes) gives
+ * rtq_frf_eval's H bit for bit, f = 0 (dense) and a batch shorter than 4
+ * included; rtq_frf_eval_grid (delays by rotation) gives it bit for bit
+ * at the anchors j = 0, 16, 32, ... and to rounding between them (1e-13
+ * of each output's largest value; measured 1.2e-14 here), the same however
+ * the grid is split into calls. */
+static void test_many_and_grid(void)
+{
+    enum { NF = 23, NG = 100, MAXO = 64 };
+    const char *names[] = {"coach-vertical", "manchester-coach", NULL};
+    static double complex one[NG * MAXO * NCH], many[NG * MAXO * NCH], part[NG * MAXO * NCH];
+    for (int m = 0; m < 3; m++) {
+        rtq_vehicle *v = names[m] ? load(names[m]) : from_text(series_model);
+        rtq_frf *w = NULL;
+        if (!v || rtq_frf_alloc(v, 50, &w) || rtq_vehicle_noutputs(v) > MAXO) {
+            rtq_test_true(0, "many and grid: model");
+            continue;
+        }
+        size_t no = rtq_vehicle_noutputs(v), row = no * NCH;
+        double f[NF];
+        int st = RTQ_SUCCESS;
+        for (size_t j = 0; j < NF; j++)
+            f[j] = j == 6 ? 0 : 0.05 + 1.7 * (double)j;
+        for (size_t j = 0; j < NF && !st; j++)
+            st = rtq_frf_eval(w, f[j], one + j * row);
+        rtq_test_int(st, RTQ_SUCCESS, "many: rtq_frf_eval");
+        rtq_test_int(rtq_frf_eval_many(w, NF, f, many), RTQ_SUCCESS, "many: eval");
+        rtq_test_true(memcmp(one, many, NF * row * sizeof *one) == 0,
+                      "rtq_frf_eval_many = rtq_frf_eval bit for bit");
+        double f0 = 0.05, df = 0.37;
+        for (size_t j = 0; j < NG && !st; j++)
+            st = rtq_frf_eval(w, f0 + (double)j * df, one + j * row);
+        rtq_test_int(rtq_frf_eval_grid(w, f0, df, 0, NG, many), RTQ_SUCCESS, "grid: eval");
+        int anchors = 1;
+        double scale[MAXO * NCH] = {0}, worst = 0;
+        for (size_t j = 0; j < NG; j++)
+            for (size_t i = 0; i < row; i++)
+                scale[i] = fmax(scale[i], cabs(one[j * row + i]));
+        for (size_t j = 0; j < NG; j++) {
+            if (j % RTQ_FRF_ANCHOR == 0)
+                anchors &= memcmp(one + j * row, many + j * row, row * sizeof *one) == 0;
+            for (size_t i = 0; i < row; i++)
+                if (scale[i] > 0)
+                    worst = fmax(worst, cabs(one[j * row + i] - many[j * row + i]) / scale[i]);
+        }
+        rtq_test_true(anchors, "grid: anchor rows = rtq_frf_eval bit for bit");
+        rtq_test_abs(worst, 0, 1e-13, "grid: rotated delays = rtq_frf_eval to rounding");
+        rtq_test_int(rtq_frf_eval_grid(w, f0, df, 0, 37, part), RTQ_SUCCESS, "grid: part 1");
+        rtq_test_int(rtq_frf_eval_grid(w, f0, df, 37, NG - 37, part + 37 * row), RTQ_SUCCESS,
+                     "grid: part 2");
+        rtq_test_true(memcmp(part, many, NG * row * sizeof *one) == 0,
+                      "grid: the same split into two calls");
+        rtq_frf_free(w);
+        rtq_vehicle_free(v);
+    }
+    rtq_vehicle *v = load("coach-vertical");
+    rtq_frf *w = NULL;
+    if (!v || rtq_frf_alloc(v, 50, &w)) {
+        rtq_test_true(0, "many and grid: coach-vertical");
+        return;
+    }
+    double bad[6] = {1, 2, 3, -1, 5, 6};
+    rtq_test_int(rtq_frf_eval_many(w, 6, bad, many), RTQ_EINVAL, "many: negative f refused");
+    rtq_test_int(rtq_frf_eval_grid(w, 0.1, 0, 0, 4, many), RTQ_EINVAL, "grid: step 0 refused");
+    rtq_test_int(rtq_frf_eval_grid(w, -0.1, 0.1, 0, 4, many), RTQ_EINVAL,
+                 "grid: f0 < 0 refused");
+    rtq_frf_free(w);
+    rtq_vehicle_free(v);
+}
+
 int main(void)
 {
     test_manchester();
@@ -528,5 +599,6 @@ int main(void)
     test_grid_vs_adaptive();
     test_track();
     test_schur_vs_dense();
+    test_many_and_grid();
     return rtq_test_summary();
 }

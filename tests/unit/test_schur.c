@@ -205,11 +205,69 @@ static void test_near_resonance(void)
     rtq_schur_free(f);
 }
 
+/* The lanes (rtq_schur_shifted_solve_lanes, _axpy_lanes, _dot_lanes)
+ * give each lane the one-vector functions' result bit for bit, with
+ * complex and imaginary shifts, on orders with real and complex
+ * eigenvalues; a singular lane is reported and the others still solved. */
+static void test_lanes(void)
+{
+    enum { L = RTQ_SCHUR_LANES };
+    const size_t orders[] = {1, 2, 5, 20, 40};
+    for (size_t t = 0; t < sizeof orders / sizeof *orders; t++) {
+        size_t n = orders[t];
+        double A[40 * 40], sr[L], si[L], y[2 * L * 40], ax[2 * L], dx[2 * L];
+        double complex c[L][40];
+        for (size_t i = 0; i < n * n; i++)
+            A[i] = uniform();
+        rtq_schur *f;
+        rtq_test_int(rtq_schur_alloc(n, A, &f), RTQ_SUCCESS, "lanes: Schur form");
+        for (size_t p = 0; p < L; p++) {
+            sr[p] = p % 2 ? 0 : uniform(), si[p] = 3 * uniform();
+            ax[p] = uniform(), ax[L + p] = uniform();
+            for (size_t k = 0; k < n; k++) {
+                c[p][k] = uniform() + I * uniform();
+                y[2 * L * k + p] = creal(c[p][k]), y[2 * L * k + L + p] = cimag(c[p][k]);
+            }
+        }
+        int same = 1;
+        double complex d = 0;
+        rtq_schur_dot_lanes(n, f->T, y, dx);
+        rtq_schur_axpy_lanes(n, f->Z, ax, y);
+        for (size_t p = 0; p < L; p++) {
+            d = rtq_schur_dot(n, f->T, c[p]);
+            same &= creal(d) == dx[p] && cimag(d) == dx[L + p];
+            rtq_schur_axpy(n, f->Z, ax[p] + I * ax[L + p], c[p]);
+        }
+        rtq_test_int(rtq_schur_shifted_solve_lanes(f, sr, si, y), RTQ_SUCCESS, "lanes: solve");
+        for (size_t p = 0; p < L; p++) {
+            rtq_test_int(rtq_schur_shifted_solve(f, sr[p] + I * si[p], c[p]), RTQ_SUCCESS,
+                         "lanes: one-vector solve");
+            for (size_t k = 0; k < n; k++)
+                same &= y[2 * L * k + p] == creal(c[p][k]) &&
+                        y[2 * L * k + L + p] == cimag(c[p][k]);
+        }
+        rtq_test_true(same, "lanes = one-vector axpy, dot and solve bit for bit");
+        rtq_schur_free(f);
+    }
+    const double tri[9] = {1, 5, 6, 0, 2, 7, 0, 0, 3};
+    double sr[L] = {0, 2, 0, 0}, si[L] = {1, 0, 2, 3}, y[2 * L * 3];
+    for (size_t i = 0; i < 2 * L * 3; i++)
+        y[i] = 1;
+    rtq_schur *f;
+    rtq_test_int(rtq_schur_alloc(3, tri, &f), RTQ_SUCCESS, "lanes: triangular form");
+    rtq_test_int(rtq_schur_shifted_solve_lanes(f, sr, si, y), RTQ_ENUMERIC,
+                 "lanes: a shift at an eigenvalue is singular");
+    rtq_test_true(isfinite(y[0]) && isfinite(y[2 * L * 2 + 3]),
+                  "lanes: the other lanes are solved");
+    rtq_schur_free(f);
+}
+
 int main(void)
 {
     test_random();
     test_vehicle_like();
     test_singular();
     test_near_resonance();
+    test_lanes();
     return rtq_test_summary();
 }
