@@ -347,6 +347,18 @@ void rtq_schur_axpy_lanes(size_t m, const double *restrict t, const double *rest
 }
 
 RTQ_SCHUR_CLONES
+void rtq_schur_axpy_rows_lanes(size_t m, size_t nr, const double *const *t,
+                               const double *const *x, double *restrict y)
+{
+    size_t r = 0;
+    for (; r + 1 < nr; r += 2)      /* two rows per pass: fused_l's sequential adds */
+        fused_l(L_MAX, m, 1, 1, t[r], NULL, x[r], x[r], t[r + 1], NULL, x[r + 1], x[r + 1],
+                y);
+    if (r < nr)
+        axpy_l(L_MAX, m, t[r], x[r], y);
+}
+
+RTQ_SCHUR_CLONES
 void rtq_schur_dot_lanes(size_t m, const double *restrict t, const double *restrict y,
                          double *restrict x)
 {

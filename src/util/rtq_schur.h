@@ -63,6 +63,12 @@ int rtq_schur_shifted_solve_lanes(const rtq_schur *s, const double *shift_re,
 void rtq_schur_axpy_lanes(size_t m, const double *restrict t, const double *restrict x,
                           double *restrict y);
 
+/* y += t[0] x[0], then y += t[1] x[1], ... for r < nr, every lane: the
+ * bits of nr rtq_schur_axpy_lanes calls in that order, with one pass over
+ * y per two rows. */
+void rtq_schur_axpy_rows_lanes(size_t m, size_t nr, const double *const *t,
+                               const double *const *x, double *restrict y);
+
 /* x = sum_k t[k] y[k] for every lane (x: 2 L parts), summed in k order;
  * rtq_schur_dot is the same for one interleaved complex vector. */
 void rtq_schur_dot_lanes(size_t m, const double *restrict t, const double *restrict y,

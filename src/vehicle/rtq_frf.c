@@ -30,6 +30,7 @@ typedef struct {
     double *Zq;                    /* nq x N: rows of D Z for the DOFs outputs read */
     size_t *q, nq;                 /* nq local DOF indices of Zq's rows */
     double *y, *f;                 /* N, m lane vectors (rtq_schur.h), scratch */
+    const double **rows, **mult;   /* m: the rows of Zv and f of one input transform */
 } schur_block;
 
 struct rtq_frf {
@@ -71,6 +72,8 @@ struct rtq_frf {
     struct output_plan { rtq_vehicle_output_kind kind; size_t start, count; } *plans;
     size_t *plan_r;
     double *plan_g;
+    int need_S;                    /* S is read at f > 0: by an output (element or
+                                    * wheel-rail force) or a dense component */
     const rtq_spectrum *psd;       /* band-variance integrand state */
     size_t out;
 };
@@ -81,7 +84,7 @@ static void blocks_free(rtq_frf *w)
         schur_block *b = &w->blocks[c];
         rtq_schur_free(b->sf);
         free(b->series); free(b->Zv); free(b->Zs); free(b->Zq); free(b->q);
-        free(b->y); free(b->f);
+        free(b->y); free(b->f); free(b->rows); free(b->mult);
     }
     free(w->blocks);
 }
@@ -315,7 +318,8 @@ static int setup_block(rtq_frf *w, size_t c, const double *A, size_t NA, const s
     b->Zq = xcalloc(m * N, sizeof *b->Zq);
     b->y = xcalloc(2 * RTQ_SCHUR_LANES * N, sizeof *b->y);
     b->f = xcalloc(2 * RTQ_SCHUR_LANES * m, sizeof *b->f);
-    if (!b->Zv || !b->Zs || !b->Zq || !b->y || !b->f)
+    b->rows = xcalloc(m, sizeof *b->rows), b->mult = xcalloc(m, sizeof *b->mult);
+    if (!b->Zv || !b->Zs || !b->Zq || !b->y || !b->f || !b->rows || !b->mult)
         return -1;
     const double *Z = b->sf->Z, *d = b->sf->d;
     for (size_t a = 0; a < m; a++)            /* q' row: generalised force / mass */
@@ -385,7 +389,11 @@ static int plan_outputs(rtq_frf *w)
                 w->plan_r[count] = r, w->plan_g[count++] = row[r];
         }
         pl->count = count - pl->start;
+        w->need_S |= pl->kind.quantity == RTQ_Q_FORCE ||
+                     pl->kind.quantity == RTQ_Q_WHEEL_RAIL_FORCE;
     }
+    for (size_t c = 0; c < w->ncomp; c++)
+        w->need_S |= w->blocks[c].sf == NULL;
     return 0;
 }
 
@@ -598,14 +606,20 @@ static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
                     f[2 * nl * a + p] += l->k[j] * g[dof[a]] * hw[p];
             lane_axpy(nl, N, b->Zs + t * N, hw, y);
         }
+        size_t nr = 0;
         for (size_t a = 0; a < m; a++) {
             /* adding 0 to y, which starts at +0, changes no bit: skip it */
             int any = 0;
             for (size_t p = 0; p < 2 * nl; p++)
                 any |= f[2 * nl * a + p] != 0;
             if (any)
-                lane_axpy(nl, N, b->Zv + a * N, f + 2 * nl * a, y);
+                b->rows[nr] = b->Zv + a * N, b->mult[nr++] = f + 2 * nl * a;
         }
+        if (nl == 1)
+            for (size_t r = 0; r < nr; r++)
+                lane_axpy(1, N, b->rows[r], b->mult[r], y);
+        else
+            rtq_schur_axpy_rows_lanes(N, nr, b->rows, b->mult, y);
         int st = nl == 1 ? rtq_schur_shifted_solve(b->sf, CMPLX(sr[0], si[0]),
                                                    (double complex *)y)
                          : rtq_schur_shifted_solve_lanes(b->sf, sr, si, y);
@@ -660,11 +674,16 @@ static void right_hand_sides(rtq_frf *w, double om, const double complex *given)
     else
         delays(w, om, w->E);
     memset(w->X, 0, n * nr * sizeof *w->X);
+    /* X += (bk + i w bc) E, the product written out as C evaluates it for
+     * finite operands ((a + ib)(c + id) = (ac - bd) + i(ad + bc), C11 G.5.1),
+     * without the check for a NaN result */
     for (size_t t = 0; t < w->nterms; t++) {
         const struct input_term *e = &w->terms[t];
-        w->X[e->k * n + e->r] += (e->bk + I * om * e->bc) * w->E[e->i];
+        double a = e->bk, b = om * e->bc, c = creal(w->E[e->i]), d = cimag(w->E[e->i]);
+        double complex *x = &w->X[e->k * n + e->r];
+        *x = CMPLX(creal(*x) + (a * c - b * d), cimag(*x) + (a * d + b * c));
     }
-    for (size_t j = 0; j < l->nel; j++) {
+    for (size_t j = 0; j < l->nel && (w->need_S || om == 0); j++) {
         w->S[j] = element_stiffness(l, j, om);
         if (!l->series[j])
             continue;
