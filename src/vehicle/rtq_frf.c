@@ -31,6 +31,8 @@ typedef struct {
     size_t *q, nq;                 /* nq local DOF indices of Zq's rows */
     double *y, *f;                 /* N, m lane vectors (rtq_schur.h), scratch */
     const double **rows, **mult;   /* m: the rows of Zv and f of one input transform */
+    size_t *in_rows, n_in[NCH];    /* nused x m: the local DOFs an input term or a
+                                    * series element can drive, per solved channel */
 } schur_block;
 
 struct rtq_frf {
@@ -84,7 +86,7 @@ static void blocks_free(rtq_frf *w)
         schur_block *b = &w->blocks[c];
         rtq_schur_free(b->sf);
         free(b->series); free(b->Zv); free(b->Zs); free(b->Zq); free(b->q);
-        free(b->y); free(b->f); free(b->rows); free(b->mult);
+        free(b->y); free(b->f); free(b->rows); free(b->mult); free(b->in_rows);
     }
     free(w->blocks);
 }
@@ -397,6 +399,34 @@ static int plan_outputs(rtq_frf *w)
     return 0;
 }
 
+/* Each Schur block's in_rows: the rows of f (local DOFs) that can be
+ * non-zero for the k-th solved channel, ascending; the other rows of f
+ * are 0 at every frequency, and adding their 0 to y would change no bit
+ * (y starts at +0 and a sum is -0 only if both terms are). */
+static int list_input_rows(rtq_frf *w)
+{
+    const rtq_vehicle_linear *l = w->lin;
+    for (size_t c = 0; c < w->ncomp; c++) {
+        schur_block *b = &w->blocks[c];
+        const size_t *dof = w->comp_dofs + w->comp_start[c];
+        if (!b->sf)
+            continue;
+        if (!(b->in_rows = xcalloc(w->nused * b->m, sizeof *b->in_rows)))
+            return -1;
+        for (size_t k = 0; k < w->nused; k++)
+            for (size_t a = 0; a < b->m; a++) {
+                int any = 0;
+                for (size_t t = 0; t < w->nterms && !any; t++)
+                    any = w->terms[t].k == k && w->terms[t].r == dof[a];
+                for (size_t t = 0; t < b->ns && !any; t++)
+                    any = l->G[b->series[t] * w->n + dof[a]] != 0;
+                if (any)
+                    b->in_rows[k * b->m + b->n_in[k]++] = a;
+            }
+    }
+    return 0;
+}
+
 /* Point X, S and E at frequency slot p of a batch. */
 static void set_slot(rtq_frf *w, size_t p)
 {
@@ -450,7 +480,7 @@ int rtq_frf_alloc(const rtq_vehicle *v, double speed, rtq_frf **out)
         if (w->used[ch])
             w->chan[w->nused++] = (size_t)ch;
     }
-    if (list_terms(w) || setup_blocks(w) || plan_outputs(w)) {
+    if (list_terms(w) || setup_blocks(w) || plan_outputs(w) || list_input_rows(w)) {
         rtq_frf_free(w);
         return rtq_error(RTQ_ENOMEM, "out of memory");
     }
@@ -585,11 +615,12 @@ static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
             continue;
         memset(f, 0, 2 * nl * m * sizeof *f);
         memset(y, 0, 2 * nl * N * sizeof *y);
+        const size_t *in = b->in_rows + k * m;
         for (size_t p = 0; p < nb; p++) {
             set_slot(w, p);
-            for (size_t a = 0; a < m; a++) {
-                double complex x = w->X[k * n + dof[a]];
-                f[2 * nl * a + p] = creal(x), f[2 * nl * a + nl + p] = cimag(x);
+            for (size_t t = 0; t < b->n_in[k]; t++) {
+                double complex x = w->X[k * n + dof[in[t]]];
+                f[2 * nl * in[t] + p] = creal(x), f[2 * nl * in[t] + nl + p] = cimag(x);
             }
         }
         for (size_t t = 0; t < b->ns; t++) {
@@ -606,15 +637,9 @@ static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
                     f[2 * nl * a + p] += l->k[j] * g[dof[a]] * hw[p];
             lane_axpy(nl, N, b->Zs + t * N, hw, y);
         }
-        size_t nr = 0;
-        for (size_t a = 0; a < m; a++) {
-            /* adding 0 to y, which starts at +0, changes no bit: skip it */
-            int any = 0;
-            for (size_t p = 0; p < 2 * nl; p++)
-                any |= f[2 * nl * a + p] != 0;
-            if (any)
-                b->rows[nr] = b->Zv + a * N, b->mult[nr++] = f + 2 * nl * a;
-        }
+        size_t nr = b->n_in[k];
+        for (size_t t = 0; t < nr; t++)
+            b->rows[t] = b->Zv + in[t] * N, b->mult[t] = f + 2 * nl * in[t];
         if (nl == 1)
             for (size_t r = 0; r < nr; r++)
                 lane_axpy(1, N, b->rows[r], b->mult[r], y);

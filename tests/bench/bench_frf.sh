@@ -11,6 +11,8 @@
 # process, numpy's for its loop alone with OpenBLAS on one thread (as rtq
 # runs it; a 50 x 50 solve gains nothing from threads), best of REPEAT;
 # wall times are printed beside, numpy's with its default threads too.
+# REPEAT is 10 (5 until the rtq side fell to ~25 ms, where a neighbour's
+# burst moves one run by 20 %; the best of 10 is steadier, both sides).
 # Target: rtq-frf under 0.2 s and >= 10x numpy per frequency (issue 18).
 set -euo pipefail
 
@@ -21,7 +23,7 @@ fi
 bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 CARS=${CARS:-5}
-REPEAT=${REPEAT:-5}
+REPEAT=${REPEAT:-10}
 . "$here/lib.sh"
 bench_need_python bench_frf.sh numpy scipy
 bench_tmpdir bench-frf
