@@ -3,6 +3,7 @@
  * matrix, at an exact eigenvalue and next to a lightly damped resonance. */
 #include <complex.h>
 #include <lapacke.h>
+#include <string.h>
 
 #include "rtq_error.h"
 #include "rtq_schur.h"
@@ -229,9 +230,17 @@ static void test_lanes(void)
                 y[2 * L * k + p] = creal(c[p][k]), y[2 * L * k + L + p] = cimag(c[p][k]);
             }
         }
+        double y2[2 * L * 40], y3[2 * L * 40];
+        const double *rows[3] = {f->Z, f->T, f->Z}, *mult[3] = {ax, dx, ax};
         int same = 1;
         double complex d = 0;
         rtq_schur_dot_lanes(n, f->T, y, dx);
+        memcpy(y2, y, 2 * L * n * sizeof *y);
+        memcpy(y3, y, 2 * L * n * sizeof *y);
+        rtq_schur_axpy_rows_lanes(n, 3, rows, mult, y2);
+        for (size_t r = 0; r < 3; r++)
+            rtq_schur_axpy_lanes(n, rows[r], mult[r], y3);
+        same &= memcmp(y2, y3, 2 * L * n * sizeof *y) == 0;
         rtq_schur_axpy_lanes(n, f->Z, ax, y);
         for (size_t p = 0; p < L; p++) {
             d = rtq_schur_dot(n, f->T, c[p]);
@@ -246,7 +255,7 @@ static void test_lanes(void)
                 same &= y[2 * L * k + p] == creal(c[p][k]) &&
                         y[2 * L * k + L + p] == cimag(c[p][k]);
         }
-        rtq_test_true(same, "lanes = one-vector axpy, dot and solve bit for bit");
+        rtq_test_true(same, "lanes = one-vector functions bit for bit");
         rtq_schur_free(f);
     }
     const double tri[9] = {1, 5, 6, 0, 2, 7, 0, 0, 3};

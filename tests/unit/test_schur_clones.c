@@ -16,6 +16,7 @@
 #define rtq_schur_axpy base_schur_axpy
 #define rtq_schur_dot base_schur_dot
 #define rtq_schur_axpy_lanes base_schur_axpy_lanes
+#define rtq_schur_axpy_rows_lanes base_schur_axpy_rows_lanes
 #define rtq_schur_dot_lanes base_schur_dot_lanes
 #define rtq_schur_shifted_solve base_schur_shifted_solve
 #define rtq_schur_shifted_solve_lanes base_schur_shifted_solve_lanes
@@ -27,6 +28,8 @@ double complex rtq_schur_dot(size_t m, const double *restrict t,
                              const double complex *restrict y);
 void rtq_schur_axpy_lanes(size_t m, const double *restrict t, const double *restrict x,
                           double *restrict y);
+void rtq_schur_axpy_rows_lanes(size_t m, size_t nr, const double *const *t,
+                               const double *const *x, double *restrict y);
 void rtq_schur_dot_lanes(size_t m, const double *restrict t, const double *restrict y,
                          double *restrict x);
 int rtq_schur_shifted_solve(const rtq_schur *s, double complex shift, double complex *c);
@@ -39,6 +42,7 @@ int rtq_schur_shifted_solve_lanes(const rtq_schur *s, const double *shift_re,
 #undef rtq_schur_axpy
 #undef rtq_schur_dot
 #undef rtq_schur_axpy_lanes
+#undef rtq_schur_axpy_rows_lanes
 #undef rtq_schur_dot_lanes
 #undef rtq_schur_shifted_solve
 #undef rtq_schur_shifted_solve_lanes
@@ -62,7 +66,7 @@ int main(void)
         size_t n = orders[t];
         static double A[NMAX * NMAX], y1[2 * L * NMAX], y2[2 * L * NMAX];
         static double complex c1[NMAX], c2[NMAX];
-        double sr[L], si[L], x[2 * L], d1[2 * L], d2[2 * L];
+        double sr[L], si[L], x[2 * L + 2], d1[2 * L], d2[2 * L];
         for (size_t i = 0; i < n * n; i++)
             A[i] = uniform();
         for (size_t i = 0; i < 2 * L * n; i++)
@@ -70,12 +74,17 @@ int main(void)
         for (size_t k = 0; k < n; k++)
             c1[k] = c2[k] = uniform() + I * uniform();
         for (size_t p = 0; p < L; p++)
-            sr[p] = p ? uniform() : 0, si[p] = 5 * uniform(), x[p] = uniform(),
-            x[L + p] = uniform();
+            sr[p] = p ? uniform() : 0, si[p] = 5 * uniform();
+        for (size_t p = 0; p < 2 * L + 2; p++)
+            x[p] = uniform();
         rtq_schur *f;
         rtq_test_int(rtq_schur_alloc(n, A, &f), RTQ_SUCCESS, "clones: Schur form");
+        const double *rows[3] = {f->Z, f->T, f->Z + (n - 1) * n};
+        const double *mult[3] = {x, x + 1, x + 2};
         rtq_schur_axpy_lanes(n, f->Z, x, y1);
         base_schur_axpy_lanes(n, f->Z, x, y2);
+        rtq_schur_axpy_rows_lanes(n, 3, rows, mult, y1);
+        base_schur_axpy_rows_lanes(n, 3, rows, mult, y2);
         rtq_schur_dot_lanes(n, f->Z, y1, d1);
         base_schur_dot_lanes(n, f->Z, y2, d2);
         rtq_test_int(rtq_schur_shifted_solve_lanes(f, sr, si, y1), RTQ_SUCCESS, "clones: lanes");
