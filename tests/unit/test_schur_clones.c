@@ -20,23 +20,13 @@
 #define rtq_schur_dot_lanes base_schur_dot_lanes
 #define rtq_schur_shifted_solve base_schur_shifted_solve
 #define rtq_schur_shifted_solve_lanes base_schur_shifted_solve_lanes
-void rtq_schur_free(rtq_schur *s);
-int rtq_schur_alloc(size_t n, const double *A, rtq_schur **out);
-void rtq_schur_axpy(size_t m, const double *restrict t, double complex x,
-                    double complex *restrict c);
-double complex rtq_schur_dot(size_t m, const double *restrict t,
-                             const double complex *restrict y);
-void rtq_schur_axpy_lanes(size_t m, const double *restrict t, const double *restrict x,
-                          double *restrict y);
-void rtq_schur_axpy_rows_lanes(size_t m, size_t nr, const double *const *t,
-                               const double *const *x, double *restrict y);
-void rtq_schur_dot_lanes(size_t m, const double *restrict t, const double *restrict y,
-                         double *restrict x);
-int rtq_schur_shifted_solve(const rtq_schur *s, double complex shift, double complex *c);
-int rtq_schur_shifted_solve_lanes(const rtq_schur *s, const double *shift_re,
-                                  const double *shift_im, double *y);
+/* the copy's functions have their prototypes under the library's names
+ * only (rtq_schur.h is included once) */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-prototypes"
 #define RTQ_SCHUR_CLONES
 #include "rtq_schur.c"
+#pragma GCC diagnostic pop
 #undef rtq_schur_free
 #undef rtq_schur_alloc
 #undef rtq_schur_axpy
