@@ -154,10 +154,11 @@ static int drives_row(const rtq_frf *w, size_t r, size_t ch)
         size_t c = NCH * i + ch;
         if (l->Bk[r * w->nin + c] != 0 || l->Bc[r * w->nin + c] != 0)
             return 1;
-        for (size_t j = 0; j < l->nel; j++)
-            if (l->series[j] && l->G[j * w->n + r] != 0 && l->H[j * w->nin + c] != 0)
-                return 1;
     }
+    for (size_t j = 0; j < l->nel; j++)
+        for (size_t i = 0; l->series[j] && l->G[j * w->n + r] != 0 && i < w->nw; i++)
+            if (l->H[j * w->nin + NCH * i + ch] != 0)
+                return 1;
     return 0;
 }
 
@@ -613,13 +614,13 @@ static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
     for (size_t k = 0; k < w->nused; k++) {
         if (!w->drives[c * NCH + w->chan[k]] && (driven || k > 0))
             continue;
-        memset(f, 0, 2 * nl * m * sizeof *f);
         memset(y, 0, 2 * nl * N * sizeof *y);
         const size_t *in = b->in_rows + k * m;
-        for (size_t p = 0; p < nb; p++) {
-            set_slot(w, p);
+        for (size_t p = 0; p < nl; p++) {   /* f at in_rows only: no other row is read */
+            if (p < nb)
+                set_slot(w, p);
             for (size_t t = 0; t < b->n_in[k]; t++) {
-                double complex x = w->X[k * n + dof[in[t]]];
+                double complex x = p < nb ? w->X[k * n + dof[in[t]]] : 0;
                 f[2 * nl * in[t] + p] = creal(x), f[2 * nl * in[t] + nl + p] = cimag(x);
             }
         }
@@ -632,9 +633,9 @@ static int solve_schur(rtq_frf *w, size_t c, size_t nb, const double *om)
                 double complex h = input_dot(w, l->H + j * w->nin, k);
                 hw[p] = creal(h), hw[nl + p] = cimag(h);
             }
-            for (size_t a = 0; a < m; a++)
+            for (size_t q = 0; q < b->n_in[k]; q++)   /* g is 0 on the other rows */
                 for (size_t p = 0; p < 2 * nl; p++)
-                    f[2 * nl * a + p] += l->k[j] * g[dof[a]] * hw[p];
+                    f[2 * nl * in[q] + p] += l->k[j] * g[dof[in[q]]] * hw[p];
             lane_axpy(nl, N, b->Zs + t * N, hw, y);
         }
         size_t nr = b->n_in[k];
