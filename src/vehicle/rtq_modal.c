@@ -80,19 +80,18 @@ void rtq_modal_free(rtq_modal *w)
     free(w);
 }
 
-/* LAPACK work for up to cap states, the larger of dgeev's (eigenvalues
- * only) and dgehrd's optimum (both grow with the order, so the query at
- * cap covers every block). */
+/* LAPACK work for up to cap states: dgeev's optimum (eigenvalues only;
+ * it grows with the order, so the query at cap covers every block), at
+ * least the n doubles of rtq_hqr_hessenberg. */
 static int alloc_work(rtq_modal *w)
 {
-    double q = 0, qh = 0;
+    double q = 0;
     lapack_int n = (lapack_int)w->cap;
     if (LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, w->Ab, n, w->wr, w->wi, NULL, 1,
-                           NULL, 1, &q, -1) != 0 ||
-        LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, n, 1, n, w->Ab, n, w->wr, &qh, -1) != 0)
+                           NULL, 1, &q, -1) != 0)
         return -1;
-    w->lwork = (size_t)fmax(fmax(q, qh), 4.0 * (double)w->cap);
-    w->work = malloc((w->lwork + w->cap) * sizeof *w->work);   /* + dgehrd's tau */
+    w->lwork = (size_t)fmax(q, 4.0 * (double)w->cap);
+    w->work = malloc(w->lwork * sizeof *w->work);
     return w->work ? 0 : -1;
 }
 
@@ -204,16 +203,15 @@ static int reuse(const block_set *old, const block_set *now, const block *b)
 }
 
 /* Eigenvalues of B (m x m, column-major, kept): balanced (rtq_hqr_balance),
- * reduced to Hessenberg form by dgehrd, then rtq_hqr_eigenvalues; should
+ * reduced to Hessenberg form (rtq_hqr_hessenberg), then rtq_hqr_eigenvalues; should
  * the QR iteration not converge, LAPACK's dgeev on B instead. */
 static int dense_eigenvalues(rtq_modal *w, const double *B, size_t m, double *wr, double *wi)
 {
     lapack_int n = (lapack_int)m, lw = (lapack_int)w->lwork;
-    double *tau = w->work + w->lwork;
     memcpy(w->Ab, B, m * m * sizeof *B);
     rtq_hqr_balance(w->Ab, m);
-    if (LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, n, 1, n, w->Ab, n, tau, w->work, lw) == 0 &&
-        rtq_hqr_eigenvalues(w->Ab, m, wr, wi) == 0)
+    rtq_hqr_hessenberg(w->Ab, m, w->work);
+    if (rtq_hqr_eigenvalues(w->Ab, m, wr, wi) == 0)
         return RTQ_SUCCESS;
     memcpy(w->Ab, B, m * m * sizeof *B);
     lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, w->Ab, n, wr, wi, NULL,

@@ -53,6 +53,121 @@ void rtq_hqr_balance(double *A, size_t n)
     }
 }
 
+/* The Householder vector of x = H(k+1 .. n-1, k), m = n-k-1 >= 2 entries,
+ * as LAPACK's dlarfg: (I - tau u u^T) x = (beta, 0, ..., 0) with u = (1,
+ * x[1..] / (x0 - beta)), beta = -sign(x0) ||x||; x[1..] becomes u[1..],
+ * x0 is left alone. Returns tau (0: nothing to annihilate). The 2-norm is
+ * the plain sum of squares when the largest entry is within 2^+-500, else
+ * scaled by it (O(n^2) in all: not worth dnrm2's per-entry scaling). */
+static double householder(double *x, size_t m, double *beta)
+{
+    double big = 0;
+    for (size_t i = 1; i < m; i++) {
+        double a = fabs(x[i]);
+        big = a > big ? a : big;
+    }
+    if (big == 0)
+        return 0;
+    double a0 = fabs(x[0]);
+    big = a0 > big ? a0 : big;
+    double scale = 1, ss = 0;
+    if (big > 0x1p-500 && big < 0x1p500) {
+        for (size_t i = 0; i < m; i++)
+            ss += x[i] * x[i];
+    } else {
+        scale = big;
+        for (size_t i = 0; i < m; i++) {
+            double t = x[i] / scale;
+            ss += t * t;
+        }
+    }
+    *beta = -copysign(scale * sqrt(ss), x[0]);
+    double tau = (*beta - x[0]) / *beta, sc = 1.0 / (x[0] - *beta);
+    for (size_t i = 1; i < m; i++)
+        x[i] *= sc;
+    return tau;
+}
+
+/* H(0 .. n-1, c0 .. n-1) (I - tau u u^T), u = col[0 .. m-1] (col[0] = 1),
+ * m = n - c0: w = H u over the columns (axpy form: contiguous, vectorised,
+ * each w_r summed in column order), then the rank-1 update; both four
+ * columns per pass over the rows (w_r stays in a register; the sums are
+ * still added column after column, left to right). */
+RTQ_HQR_CLONES static void reflect_right(double *h, size_t n, size_t c0, const double *u,
+                                         double tau, double *w)
+{
+    size_t m = n - c0, i = 1;
+    const double *h0 = &AT(h, n, 0, c0);
+    for (size_t r = 0; r < n; r++)
+        w[r] = h0[r];
+    for (; i + 4 <= m; i += 4) {
+        const double *a = &AT(h, n, 0, c0 + i), *b = a + n, *c = b + n, *d = c + n;
+        double ua = u[i], ub = u[i + 1], uc = u[i + 2], ud = u[i + 3];
+        for (size_t r = 0; r < n; r++)
+            w[r] = w[r] + a[r] * ua + b[r] * ub + c[r] * uc + d[r] * ud;
+    }
+    for (; i < m; i++) {
+        const double *hc = &AT(h, n, 0, c0 + i);
+        double ui = u[i];
+        for (size_t r = 0; r < n; r++)
+            w[r] += hc[r] * ui;
+    }
+    for (i = 0; i + 4 <= m; i += 4) {
+        double *a = &AT(h, n, 0, c0 + i), *b = a + n, *c = b + n, *d = c + n;
+        double ta = tau * u[i], tb = tau * u[i + 1], tc = tau * u[i + 2], td = tau * u[i + 3];
+        for (size_t r = 0; r < n; r++) {
+            double wr = w[r];
+            a[r] -= wr * ta, b[r] -= wr * tb, c[r] -= wr * tc, d[r] -= wr * td;
+        }
+    }
+    for (; i < m; i++) {
+        double *hc = &AT(h, n, 0, c0 + i), tu = tau * u[i];
+        for (size_t r = 0; r < n; r++)
+            hc[r] -= w[r] * tu;
+    }
+}
+
+/* (I - tau u u^T) H(r0 .. n-1, r0 .. n-1), u = col[0 .. m-1], m = n - r0:
+ * per column the dot product u^T h, in four partial sums (i mod 4, added
+ * as (s0 + s1) + (s2 + s3): a fixed order, so every clone gives the same
+ * bits), then h -= (tau s) u. */
+RTQ_HQR_CLONES static void reflect_left(double *h, size_t n, size_t r0, const double *u,
+                                        double tau)
+{
+    size_t m = n - r0, m4 = m & ~(size_t)3;
+    for (size_t j = r0; j < n; j++) {
+        double *hc = &AT(h, n, r0, j);
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        size_t i = 0;
+        for (; i < m4; i += 4) {
+            s0 += u[i] * hc[i];
+            s1 += u[i + 1] * hc[i + 1];
+            s2 += u[i + 2] * hc[i + 2];
+            s3 += u[i + 3] * hc[i + 3];
+        }
+        for (; i < m; i++)
+            s0 += u[i] * hc[i];
+        double ts = tau * ((s0 + s1) + (s2 + s3));
+        for (i = 0; i < m; i++)
+            hc[i] -= ts * u[i];
+    }
+}
+
+void rtq_hqr_hessenberg(double *h, size_t n, double *work)
+{
+    for (size_t k = 0; k + 2 < n; k++) {
+        double *x = &AT(h, n, k + 1, k), beta = 0;
+        double tau = householder(x, n - k - 1, &beta);
+        if (tau == 0)
+            continue;
+        /* u in place of x, with its leading 1 (as dgehd2 does), then beta */
+        x[0] = 1.0;
+        reflect_right(h, n, k + 1, x, tau, work);
+        reflect_left(h, n, k + 1, x, tau);
+        x[0] = beta;
+    }
+}
+
 /* Eigenvalues of [a b; c d]. The discriminant p^2 + bc (p = (a - d)/2) is
  * formed scaled, as in LAPACK's dlanv2, so that it neither overflows nor
  * loses the smaller term needlessly; for real roots the larger one comes
@@ -214,6 +329,28 @@ static double reflector(double *x0, double *x1, double *x2, int nr)
     return t;
 }
 
+/* Rows k .. k+2 of columns j0 .. j1 times the reflector (I - t1 u u^T),
+ * u = (1, v2, v3), t2 = t1 v2, t3 = t1 v3, from the left. */
+static inline void row_update3(double *h, size_t n, size_t k, size_t j0, size_t j1, double v2,
+                               double v3, double t1, double t2, double t3)
+{
+    for (size_t j = j0; j <= j1; j++) {
+        double *c = &AT(h, n, 0, j);
+        double s = c[k] + v2 * c[k + 1] + v3 * c[k + 2];
+        c[k] -= s * t1, c[k + 1] -= s * t2, c[k + 2] -= s * t3;
+    }
+}
+
+/* Rows j0 .. j1 of the columns c0, c1, c2 times the reflector from the right. */
+static inline void col_update3(double *c0, double *c1, double *c2, size_t j0, size_t j1,
+                               double v2, double v3, double t1, double t2, double t3)
+{
+    for (size_t j = j0; j <= j1; j++) {
+        double s = c0[j] + v2 * c1[j] + v3 * c2[j];
+        c0[j] -= s * t1, c1[j] -= s * t2, c2[j] -= s * t3;
+    }
+}
+
 /* One Francis double-shift sweep over the window [l, i], from row m: the
  * bulge is chased down by 3 x 3 (last 2 x 2) reflectors applied to the
  * window's rows and columns only. */
@@ -238,18 +375,20 @@ RTQ_HQR_CLONES static void sweep(double *h, size_t n, size_t l, size_t m, size_t
         }
         double v2 = v[1], t2 = t1 * v2;
         if (nr == 3) {
+            /* The next reflector needs rows k+1 .. k+3 of column k: those
+             * are updated first (rows k .. k+2 of columns k .. k+2, then
+             * columns k .. k+2 of rows k+1 .. k+3), the rest after, so
+             * that the core can compute the next reflector (a chain of a
+             * sqrt and a division) while it does the rest. Each entry
+             * gets the same operations in the same order as row updates
+             * then column updates: the same bits. */
             double v3 = v[2], t3 = t1 * v3;
-            for (size_t j = k; j <= i; j++) {
-                double *c = &AT(h, n, 0, j);
-                double s = c[k] + v2 * c[k + 1] + v3 * c[k + 2];
-                c[k] -= s * t1, c[k + 1] -= s * t2, c[k + 2] -= s * t3;
-            }
-            size_t last = k + 3 < i ? k + 3 : i;
             double *c0 = &AT(h, n, 0, k), *c1 = c0 + n, *c2 = c1 + n;
-            for (size_t j = l; j <= last; j++) {
-                double s = c0[j] + v2 * c1[j] + v3 * c2[j];
-                c0[j] -= s * t1, c1[j] -= s * t2, c2[j] -= s * t3;
-            }
+            size_t last = k + 3 < i ? k + 3 : i;
+            row_update3(h, n, k, k, k + 2, v2, v3, t1, t2, t3);
+            col_update3(c0, c1, c2, k + 1, last, v2, v3, t1, t2, t3);
+            row_update3(h, n, k, k + 3, i, v2, v3, t1, t2, t3);
+            col_update3(c0, c1, c2, l, k, v2, v3, t1, t2, t3);
         } else {
             for (size_t j = k; j <= i; j++) {
                 double *c = &AT(h, n, 0, j);

@@ -5,8 +5,8 @@
  * LAPACK's dgeev with no vectors is dgebal + dgehrd + dhseqr; for the
  * orders of a vehicle block (tens of states) dhseqr runs dlahqr, whose
  * time goes largely into helper calls (dlarfg, dnrm2, dlapy2, dlamch) for
- * 3-element reflectors. Here balancing and the double-shift QR iteration
- * are written out, the Hessenberg reduction is LAPACK's dgehrd.
+ * 3-element reflectors. Here balancing, the Hessenberg reduction and the
+ * double-shift QR iteration are written out.
  */
 #ifndef RTQ_MODAL_HQR_H
 #define RTQ_MODAL_HQR_H
@@ -22,6 +22,18 @@
  * the rounding of what follows improves. A row or column without
  * off-diagonal entries is left alone. */
 void rtq_hqr_balance(double *A, size_t n);
+
+/* Reduce A (n x n, column-major) in place to upper Hessenberg form H =
+ * Q^T A Q by Householder reflectors [Golub & Van Loan, 4th ed., Algorithm
+ * 7.4.2; the reflector as LAPACK's dlarfg, applied from the right, then
+ * the left, as dgehd2]. Q is not kept: the entries below the subdiagonal
+ * are left with the reflectors' vectors (rtq_hqr_eigenvalues ignores
+ * them). work: n doubles. Written out (not dgehrd) because at the orders
+ * of a vehicle block (tens of states) dgehrd runs the unblocked dgehd2,
+ * whose dgemv/dger calls are as fast as the BLAS they are linked with:
+ * reference BLAS made the root locus 20 % slower than OpenBLAS. The same
+ * bits from every clone (nothing reassociated: fixed partial sums). */
+void rtq_hqr_hessenberg(double *A, size_t n, double *work);
 
 /* Eigenvalues of the upper Hessenberg matrix H (n x n, column-major; the
  * entries below the first subdiagonal are ignored and overwritten) by the

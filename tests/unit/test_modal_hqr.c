@@ -38,12 +38,12 @@ static void sort_eigs(double complex *z, size_t n)
 }
 
 /* Largest distance between the eigenvalues of A (n x n, column-major) by
- * balance + dgehrd + rtq_hqr_eigenvalues and by dgeev, over max |lambda|;
+ * balance + rtq_hqr_hessenberg + rtq_hqr_eigenvalues and by dgeev, over max |lambda|;
  * -1 if the QR iteration failed. Pairs are matched greedily (the nearest
  * unused one), which is exact for distinct eigenvalues. */
 static double compare(const double *A, size_t n)
 {
-    static double H[NMAX * NMAX], L[NMAX * NMAX], tau[NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
+    static double H[NMAX * NMAX], L[NMAX * NMAX], work[NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
         li[NMAX];
     static double complex mine[NMAX], ref[NMAX];
     static int used[NMAX];
@@ -51,8 +51,8 @@ static double compare(const double *A, size_t n)
     memcpy(H, A, n * n * sizeof *A);
     memcpy(L, A, n * n * sizeof *A);
     rtq_hqr_balance(H, n);
-    if (LAPACKE_dgehrd(LAPACK_COL_MAJOR, m, 1, m, H, m, tau) != 0 ||
-        rtq_hqr_eigenvalues(H, n, wr, wi) != 0)
+    rtq_hqr_hessenberg(H, n, work);
+    if (rtq_hqr_eigenvalues(H, n, wr, wi) != 0)
         return -1;
     if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', m, L, m, lr, li, NULL, 1, NULL, 1) != 0)
         return -1;
@@ -158,6 +158,51 @@ static void test_special(void)
     rtq_test_true(wi[0] == 0 && wi[1] == 0, "2 x 2 real: no imaginary parts");
 }
 
+/* rtq_hqr_hessenberg against LAPACK's dgehrd: the same reflectors (dlarfg's
+ * sign convention), so the same Hessenberg matrix to rounding, relative to
+ * max |A|; the entries below the subdiagonal are not part of the result. */
+static void test_hessenberg(void)
+{
+    static double A[NMAX * NMAX], H[NMAX * NMAX], L[NMAX * NMAX], work[NMAX], tau[NMAX];
+    const size_t sizes[] = {1, 2, 3, 4, 5, 9, 31, 60, 80};
+    double worst = 0;
+    for (size_t s = 0; s < sizeof sizes / sizeof *sizes; s++) {
+        size_t n = sizes[s];
+        lapack_int m = (lapack_int)n;
+        double big = 0;
+        for (size_t i = 0; i < n * n; i++)
+            A[i] = uniform() * pow(10.0, 3.0 * uniform()), big = fmax(big, fabs(A[i]));
+        memcpy(H, A, n * n * sizeof *A);
+        memcpy(L, A, n * n * sizeof *A);
+        rtq_hqr_hessenberg(H, n, work);
+        if (n > 0 && LAPACKE_dgehrd(LAPACK_COL_MAJOR, m, 1, m, L, m, tau) != 0)
+            worst = INFINITY;
+        for (size_t c = 0; c < n; c++)
+            for (size_t r = 0; r <= c + 1 && r < n; r++)
+                worst = fmax(worst, fabs(H[c * n + r] - L[c * n + r]) / big);
+    }
+    rtq_test_abs(worst, 0, 1e-13, "Hessenberg form = dgehrd's, 1 .. 80 states");
+    /* a column already reduced (zero below the subdiagonal) is skipped:
+     * an upper triangular matrix comes back unchanged, bit for bit */
+    size_t n = 6;
+    for (size_t c = 0; c < n; c++)
+        for (size_t r = 0; r < n; r++)
+            A[c * n + r] = r <= c ? uniform() : 0;
+    memcpy(H, A, n * n * sizeof *A);
+    rtq_hqr_hessenberg(H, n, work);
+    rtq_test_true(memcmp(H, A, n * n * sizeof *A) == 0, "Hessenberg of a triangular matrix: "
+                  "unchanged");
+    /* entries near the limits of the range: scaled 2-norm, finite result */
+    for (size_t i = 0; i < n * n; i++)
+        A[i] = uniform() * 0x1p600;
+    rtq_hqr_hessenberg(A, n, work);
+    int finite = 1;
+    for (size_t c = 0; c < n; c++)
+        for (size_t r = 0; r <= c + 1 && r < n; r++)
+            finite &= isfinite(A[c * n + r]);
+    rtq_test_true(finite, "Hessenberg of entries ~2^600: finite (scaled norms)");
+}
+
 /* Balancing scales by powers of 2: the diagonal stays bit for bit, and
  * each off-diagonal entry changes by a power of 2 only. */
 static void test_balance(void)
@@ -193,6 +238,7 @@ int main(void)
     test_random();
     test_graded();
     test_special();
+    test_hessenberg();
     test_balance();
     return rtq_test_summary();
 }
