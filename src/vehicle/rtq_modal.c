@@ -82,7 +82,7 @@ void rtq_modal_free(rtq_modal *w)
 
 /* LAPACK work for up to cap states: dgeev's optimum (eigenvalues only;
  * it grows with the order, so the query at cap covers every block), at
- * least the n doubles of rtq_hqr_hessenberg. */
+ * least the n doubles of rtq_hqr_hessenberg and the 3 n of rtq_hqr_eigenvalues. */
 static int alloc_work(rtq_modal *w)
 {
     double q = 0;
@@ -211,7 +211,7 @@ static int dense_eigenvalues(rtq_modal *w, const double *B, size_t m, double *wr
     memcpy(w->Ab, B, m * m * sizeof *B);
     rtq_hqr_balance(w->Ab, m);
     rtq_hqr_hessenberg(w->Ab, m, w->work);
-    if (rtq_hqr_eigenvalues(w->Ab, m, wr, wi) == 0)
+    if (rtq_hqr_eigenvalues(w->Ab, m, wr, wi, w->work) == 0)
         return RTQ_SUCCESS;
     memcpy(w->Ab, B, m * m * sizeof *B);
     lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, w->Ab, n, wr, wi, NULL,

@@ -351,10 +351,32 @@ static inline void col_update3(double *c0, double *c1, double *c2, size_t j0, si
     }
 }
 
+/* Rows k .. k+2 of columns j0 .. j1 times the reflector from the left, on
+ * a row-major copy of the three rows (r0, r1, r2 indexed by column):
+ * contiguous, so vectorised, where the same update in H is one column at
+ * a time with a stride of n. */
+static inline void row_update3_copy(double *restrict r0, double *restrict r1,
+                                    double *restrict r2, size_t j0, size_t j1, double v2,
+                                    double v3, double t1, double t2, double t3)
+{
+    for (size_t j = j0; j <= j1; j++) {
+        double s = r0[j] + v2 * r1[j] + v3 * r2[j];
+        r0[j] -= s * t1, r1[j] -= s * t2, r2[j] -= s * t3;
+    }
+}
+
 /* One Francis double-shift sweep over the window [l, i], from row m: the
  * bulge is chased down by 3 x 3 (last 2 x 2) reflectors applied to the
- * window's rows and columns only. */
-RTQ_HQR_CLONES static void sweep(double *h, size_t n, size_t l, size_t m, size_t i, double v[3])
+ * window's rows and columns only. Step k's left update of columns k+3 ..
+ * i goes to a row-major copy of rows k .. k+2 (buf: 3 n doubles, rows in
+ * turn): row k+2 is copied in at step k, row k copied back after it, and
+ * row k+1 and k+2 of column k+3, which step k+1 updates in H. No column
+ * update touches those entries in between (step k's columns are k .. k+2),
+ * so every entry gets the same operations in the same order: the same
+ * bits as updating H in place, with the longer half of the work
+ * vectorised. */
+RTQ_HQR_CLONES static void sweep(double *h, size_t n, size_t l, size_t m, size_t i, double v[3],
+                                 double *buf)
 {
     for (size_t k = m; k + 1 <= i; k++) {
         int nr = i - k + 1 >= 3 ? 3 : 2;
@@ -375,20 +397,24 @@ RTQ_HQR_CLONES static void sweep(double *h, size_t n, size_t l, size_t m, size_t
         }
         double v2 = v[1], t2 = t1 * v2;
         if (nr == 3) {
-            /* The next reflector needs rows k+1 .. k+3 of column k: those
-             * are updated first (rows k .. k+2 of columns k .. k+2, then
-             * columns k .. k+2 of rows k+1 .. k+3), the rest after, so
-             * that the core can compute the next reflector (a chain of a
-             * sqrt and a division) while it does the rest. Each entry
-             * gets the same operations in the same order as row updates
-             * then column updates: the same bits. */
             double v3 = v[2], t3 = t1 * v3;
             double *c0 = &AT(h, n, 0, k), *c1 = c0 + n, *c2 = c1 + n;
             size_t last = k + 3 < i ? k + 3 : i;
             row_update3(h, n, k, k, k + 2, v2, v3, t1, t2, t3);
-            col_update3(c0, c1, c2, k + 1, last, v2, v3, t1, t2, t3);
-            row_update3(h, n, k, k + 3, i, v2, v3, t1, t2, t3);
-            col_update3(c0, c1, c2, l, k, v2, v3, t1, t2, t3);
+            col_update3(c0, c1, c2, l, last, v2, v3, t1, t2, t3);
+            if (k + 3 <= i) {
+                double *r0 = buf + (k % 3) * n, *r1 = buf + ((k + 1) % 3) * n;
+                double *r2 = buf + ((k + 2) % 3) * n;
+                for (size_t j = k + 3; j <= i; j++) {
+                    if (k == m)
+                        r0[j] = AT(h, n, k, j), r1[j] = AT(h, n, k + 1, j);
+                    r2[j] = AT(h, n, k + 2, j);
+                }
+                row_update3_copy(r0, r1, r2, k + 3, i, v2, v3, t1, t2, t3);
+                for (size_t j = k + 3; j <= i; j++)
+                    AT(h, n, k, j) = r0[j];
+                AT(h, n, k + 1, k + 3) = r1[k + 3], AT(h, n, k + 2, k + 3) = r2[k + 3];
+            }
         } else {
             for (size_t j = k; j <= i; j++) {
                 double *c = &AT(h, n, 0, j);
@@ -404,7 +430,7 @@ RTQ_HQR_CLONES static void sweep(double *h, size_t n, size_t l, size_t m, size_t
     }
 }
 
-int rtq_hqr_eigenvalues(double *h, size_t n, double *wr, double *wi)
+int rtq_hqr_eigenvalues(double *h, size_t n, double *wr, double *wi, double *work)
 {
     const double ulp = DBL_EPSILON, smlnum = DBL_MIN * ((double)n / ulp);
     for (size_t j = 0; j + 2 < n; j++)          /* dgehrd leaves reflectors here */
@@ -426,7 +452,7 @@ int rtq_hqr_eigenvalues(double *h, size_t n, double *wr, double *wi)
             double v[3];
             shifts sh = pick_shifts(h, n, l, i, since);
             size_t m = bulge_row(h, n, l, i, sh, v, ulp);
-            sweep(h, n, l, m, i, v);
+            sweep(h, n, l, m, i, v, work);
         }
         if (!done)
             return -1;

@@ -42,8 +42,9 @@ void rtq_hqr_hessenberg(double *A, size_t n, double *work);
  * 4th ed. 2013, Algorithms 7.5.1 and 7.5.2; deflation test of M. Ahues,
  * F. Tisseur, LAPACK Working Note 122 (1997); exceptional shifts after 10
  * and 20 iterations without deflation]. A complex pair is stored with the
- * positive imaginary part first. Returns 0, or -1 if an eigenvalue did not
- * converge in 30 n iterations (the caller then falls back to LAPACK). */
-int rtq_hqr_eigenvalues(double *H, size_t n, double *wr, double *wi);
+ * positive imaginary part first. work: 3 n doubles. Returns 0, or -1 if an
+ * eigenvalue did not converge in 30 n iterations (the caller then falls
+ * back to LAPACK). */
+int rtq_hqr_eigenvalues(double *H, size_t n, double *wr, double *wi, double *work);
 
 #endif

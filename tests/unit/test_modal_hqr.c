@@ -43,7 +43,7 @@ static void sort_eigs(double complex *z, size_t n)
  * unused one), which is exact for distinct eigenvalues. */
 static double compare(const double *A, size_t n)
 {
-    static double H[NMAX * NMAX], L[NMAX * NMAX], work[NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
+    static double H[NMAX * NMAX], L[NMAX * NMAX], work[3 * NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
         li[NMAX];
     static double complex mine[NMAX], ref[NMAX];
     static int used[NMAX];
@@ -52,7 +52,7 @@ static double compare(const double *A, size_t n)
     memcpy(L, A, n * n * sizeof *A);
     rtq_hqr_balance(H, n);
     rtq_hqr_hessenberg(H, n, work);
-    if (rtq_hqr_eigenvalues(H, n, wr, wi) != 0)
+    if (rtq_hqr_eigenvalues(H, n, wr, wi, work) != 0)
         return -1;
     if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', m, L, m, lr, li, NULL, 1, NULL, 1) != 0)
         return -1;
@@ -144,15 +144,15 @@ static void test_special(void)
     }
     rtq_test_abs(compare(A, n), 0, 1e-3, "Jordan block: eigenvalue 2 (defective)");
     /* 2 x 2 closed forms: complex pair and real roots */
-    double R[4] = {1, -5, 2, 1}, H[4], wr[2], wi[2];         /* [1 2; -5 1] */
+    double R[4] = {1, -5, 2, 1}, H[4], wr[2], wi[2], W[6];         /* [1 2; -5 1] */
     memcpy(H, R, sizeof R);
-    rtq_test_int(rtq_hqr_eigenvalues(H, 2, wr, wi), 0, "2 x 2 converges");
+    rtq_test_int(rtq_hqr_eigenvalues(H, 2, wr, wi, W), 0, "2 x 2 converges");
     rtq_test_rel(wr[0], 1.0, 1e-15, "2 x 2 complex: Re = 1");
     rtq_test_rel(wi[0], sqrt(10.0), 1e-15, "2 x 2 complex: Im = +sqrt(10) first");
     rtq_test_rel(wi[1], -sqrt(10.0), 1e-15, "2 x 2 complex: then -sqrt(10)");
     double S[4] = {4, 1, 2, 3};                               /* [4 2; 1 3]: 5 and 2 */
     memcpy(H, S, sizeof S);
-    rtq_hqr_eigenvalues(H, 2, wr, wi);
+    rtq_hqr_eigenvalues(H, 2, wr, wi, W);
     rtq_test_rel(fmax(wr[0], wr[1]), 5.0, 1e-15, "2 x 2 real: 5");
     rtq_test_rel(fmin(wr[0], wr[1]), 2.0, 1e-15, "2 x 2 real: 2");
     rtq_test_true(wi[0] == 0 && wi[1] == 0, "2 x 2 real: no imaginary parts");
