@@ -47,6 +47,8 @@ struct rtq_modal {
     unsigned char *on;         /* on stk */
     block_set set[2];          /* this call's blocks and the last call's */
     int cur;
+    unsigned char *pat;        /* cap^2: A_ij != 0 of the last call's A */
+    size_t pat_n;              /* its order; 0: none (set[!cur] not its blocks) */
     double *Ab, *work;         /* dgeev's copy of a block, its work */
     size_t lwork;
 };
@@ -76,7 +78,7 @@ void rtq_modal_free(rtq_modal *w)
     free(w->idx); free(w->low); free(w->next); free(w->path); free(w->stk); free(w->on);
     block_set_free(&w->set[0]);
     block_set_free(&w->set[1]);
-    free(w->Ab); free(w->work);
+    free(w->Ab); free(w->work); free(w->pat);
     free(w);
 }
 
@@ -117,9 +119,10 @@ int rtq_modal_alloc(size_t nstates, rtq_modal **out)
     w->stk = malloc(n * sizeof *w->stk);
     w->on = malloc(n);
     w->Ab = malloc(n * n * sizeof *w->Ab);
+    w->pat = calloc(n * n, 1);        /* read before the first pattern is kept */
     int sets = block_set_alloc(&w->set[0], n) | block_set_alloc(&w->set[1], n);
     if (!w->A || !w->vr || !w->wr || !w->wi || !w->order || !w->tmp || !w->idx || !w->low ||
-        !w->next || !w->path || !w->stk || !w->on || !w->Ab || sets || alloc_work(w)) {
+        !w->next || !w->path || !w->stk || !w->on || !w->Ab || !w->pat || sets || alloc_work(w)) {
         rtq_modal_free(w);
         return rtq_error(RTQ_ENOMEM, "out of memory (modal workspace, %zu states)", nstates);
     }
@@ -242,16 +245,39 @@ static int block_eigenvalues(rtq_modal *w, size_t N, block_set *now, size_t kb)
     return dense_eigenvalues(w, B, m, now->wr + b->start, now->wi + b->start);
 }
 
-/* Eigenvalues of w->A (N x N) into wr, wi, block by block. */
+/* Whether w->A (N x N) has the zero pattern of the last call's, whose
+ * blocks are then those of set[!cur]; the pattern is kept for the next. */
+static int same_pattern(rtq_modal *w, size_t N)
+{
+    int same = rtq_hqr_pattern(w->A, N * N, w->pat) && w->pat_n == N;
+    w->pat_n = N;
+    return same;
+}
+
+/* The blocks of set src into dst (the same pattern: the same components). */
+static void copy_blocks(block_set *dst, const block_set *src, size_t N)
+{
+    dst->nblk = src->nblk;
+    memcpy(dst->blk, src->blk, src->nblk * sizeof *src->blk);
+    memcpy(dst->states, src->states, N * sizeof *src->states);
+}
+
+/* Eigenvalues of w->A (N x N) into wr, wi, block by block. The components
+ * depend on the zero pattern alone: along a root locus it stays, and
+ * Tarjan's search (a branch per entry) runs once. */
 static int eigenvalues_by_block(rtq_modal *w, size_t N)
 {
     block_set *now = &w->set[w->cur];
-    components(w, N, now);
+    if (same_pattern(w, N))
+        copy_blocks(now, &w->set[!w->cur], N);
+    else
+        components(w, N, now);
     int st = RTQ_SUCCESS;
     for (size_t k = 0; k < now->nblk && !st; k++)
         st = block_eigenvalues(w, N, now, k);
     if (st) {
         now->nblk = 0;                            /* keep nothing half-made */
+        w->pat_n = 0;
         return st;
     }
     memcpy(w->wr, now->wr, N * sizeof *w->wr);
@@ -273,14 +299,8 @@ static int eigen(rtq_modal *w, const rtq_vehicle_linear *lin, int want_vectors, 
     int st = rtq_vehicle_state_matrix(lin, w->A);
     if (st)
         return st;
-    double amax = 0;                  /* a plain comparison: fmax is a libm call */
-    for (size_t i = 0; i < *N * *N; i++) {
-        double a = fabs(w->A[i]);
-        if (!(a <= DBL_MAX))          /* NaN or infinite */
-            return rtq_error(RTQ_ENUMERIC, "state matrix is not finite");
-        amax = a > amax ? a : amax;
-    }
-    w->amax = amax;
+    if (!rtq_hqr_max_abs(w->A, *N * *N, &w->amax))
+        return rtq_error(RTQ_ENUMERIC, "state matrix is not finite");
     if (!want_vectors)
         return eigenvalues_by_block(w, *N);
     lapack_int n = (lapack_int)*N;

@@ -473,3 +473,36 @@ int rtq_hqr_eigenvalues(double *h, size_t n, double *wr, double *wi, double *wor
     }
     return 0;
 }
+
+/* Four partial maxima (max is exact: any grouping gives the same value);
+ * a NaN or an infinity shows as a non-finite sum of a_i * 0. */
+RTQ_HQR_CLONES int rtq_hqr_max_abs(const double *a, size_t count, double *amax)
+{
+    double m[4] = {0, 0, 0, 0}, z[4] = {0, 0, 0, 0};
+    size_t i = 0;
+    for (; i + 4 <= count; i += 4)
+        for (size_t q = 0; q < 4; q++) {
+            double x = fabs(a[i + q]);
+            m[q] = x > m[q] ? x : m[q];
+            z[q] += a[i + q] * 0.0;
+        }
+    for (; i < count; i++) {
+        double x = fabs(a[i]);
+        m[0] = x > m[0] ? x : m[0];
+        z[0] += a[i] * 0.0;
+    }
+    double big = m[0] > m[1] ? m[0] : m[1], b2 = m[2] > m[3] ? m[2] : m[3];
+    *amax = big > b2 ? big : b2;
+    return z[0] + z[1] + z[2] + z[3] == 0;
+}
+
+RTQ_HQR_CLONES int rtq_hqr_pattern(const double *a, size_t count, unsigned char *pat)
+{
+    unsigned char same = 1;
+    for (size_t i = 0; i < count; i++) {
+        unsigned char nz = a[i] != 0;
+        same &= pat[i] == nz;
+        pat[i] = nz;
+    }
+    return same;
+}

@@ -47,4 +47,12 @@ void rtq_hqr_hessenberg(double *A, size_t n, double *work);
  * back to LAPACK). */
 int rtq_hqr_eigenvalues(double *H, size_t n, double *wr, double *wi, double *work);
 
+/* The scans of a state matrix before its blocks are solved, here for the
+ * -O3 vectorisation of this file (branch-free loops over N^2 entries):
+ * rtq_hqr_max_abs sets *amax = max |a_i| of a[0 .. count-1] and returns
+ * 1, or 0 if an entry is NaN or infinite; rtq_hqr_pattern stores a_i != 0
+ * in pat[i] and returns 1 if pat held that pattern already. */
+int rtq_hqr_max_abs(const double *a, size_t count, double *amax);
+int rtq_hqr_pattern(const double *a, size_t count, unsigned char *pat);
+
 #endif

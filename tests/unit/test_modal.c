@@ -363,9 +363,48 @@ static void test_blocks(void)
     rtq_vehicle_free(v);
 }
 
+/* The two bodies of two_dof_undamped each on its own spring to the track:
+ * two blocks of 2 states where two_dof_undamped has one of 4. */
+static const char two_dof_apart[] =
+    "{\"name\": \"a2\", \"source\": \"test\", \"bodies\": ["
+    " {\"name\": \"carbody\", \"mass_kg\": 38200, \"dofs\": [\"z\"]},"
+    " {\"name\": \"bogie\", \"mass_kg\": 6000, \"dofs\": [\"z\"]}],"
+    " \"wheelsets\": [{\"name\": \"w1\", \"x_m\": 0}],"
+    " \"elements\": ["
+    "  {\"name\": \"k2\", \"type\": \"spring\", \"direction\": \"z\", \"a\": {\"body\": \"carbody\"},"
+    "   \"b\": {\"track\": \"w1\"}, \"stiffness_N_m\": 2160e3},"
+    "  {\"name\": \"k1\", \"type\": \"spring\", \"direction\": \"z\", \"a\": {\"body\": \"bogie\"},"
+    "   \"b\": {\"track\": \"w1\"}, \"stiffness_N_m\": 11200e3}]}";
+
+/* The blocks are found again when the zero pattern changes: one workspace
+ * across models of the same size with other blocks (two of 2 states, one
+ * of 4, two again) gives a fresh workspace's modes bit for bit; the blocks
+ * of the last call are reused only for the same pattern. */
+static void test_pattern_change(void)
+{
+    rtq_vehicle *apart = from_text(two_dof_apart), *joined = from_text(two_dof_undamped);
+    rtq_modal *w = NULL, *w2 = NULL;
+    rtq_test_int(rtq_modal_alloc(4, &w), RTQ_SUCCESS, "workspace");
+    const rtq_vehicle *seq[] = {apart, joined, apart};
+    for (int c = 0; c < 3 && w && apart && joined; c++) {
+        rtq_mode a[4], fresh[4];
+        size_t na = eigenvalues_at(w, seq[c], 1, a);
+        rtq_modal_alloc(4, &w2);
+        size_t nf = w2 ? eigenvalues_at(w2, seq[c], 1, fresh) : 0;
+        rtq_modal_free(w2);
+        w2 = NULL;
+        rtq_test_true(na == 2 && na == nf && memcmp(a, fresh, na * sizeof *a) == 0,
+                      "other blocks: modes = a fresh workspace's, bit for bit");
+    }
+    rtq_modal_free(w);
+    rtq_vehicle_free(apart);
+    rtq_vehicle_free(joined);
+}
+
 int main(void)
 {
     test_blocks();
+    test_pattern_change();
     test_manchester();
     test_series();
     test_1dof();

@@ -233,6 +233,32 @@ static void test_balance(void)
     rtq_test_true(after < 0.01 * before, "balance: off-diagonal norms reduced 100-fold");
 }
 
+/* The scans: max |a| at every position mod 4 and past the last group of
+ * four, NaN and infinities refused; the pattern kept and compared. */
+static void test_scans(void)
+{
+    double a[11], amax = -1;
+    unsigned char pat[11] = {0};
+    int ok = 1;
+    for (size_t at = 0; at < 11; at++) {
+        for (size_t i = 0; i < 11; i++)
+            a[i] = (double)i * 0.25 - 1.0;             /* |a| <= 1.5 */
+        a[at] = -7;
+        ok &= rtq_hqr_max_abs(a, 11, &amax) == 1 && amax == 7;
+    }
+    rtq_test_true(ok, "max |a|: found at every position");
+    a[10] = INFINITY;
+    rtq_test_int(rtq_hqr_max_abs(a, 11, &amax), 0, "max |a|: infinity refused");
+    a[10] = 0, a[5] = NAN;
+    rtq_test_int(rtq_hqr_max_abs(a, 11, &amax), 0, "max |a|: NaN refused");
+    a[5] = 0;
+    rtq_test_int(rtq_hqr_pattern(a, 11, pat), 0, "pattern: new");
+    rtq_test_int(rtq_hqr_pattern(a, 11, pat), 1, "pattern: the same again");
+    rtq_test_true(pat[5] == 0 && pat[10] == 0 && pat[0] == 1, "pattern: a_i != 0");
+    a[5] = 1e-300;
+    rtq_test_int(rtq_hqr_pattern(a, 11, pat), 0, "pattern: one entry no longer 0");
+}
+
 int main(void)
 {
     test_random();
@@ -240,5 +266,6 @@ int main(void)
     test_special();
     test_hessenberg();
     test_balance();
+    test_scans();
     return rtq_test_summary();
 }
