@@ -39,8 +39,9 @@ int rtq_modal_solve(rtq_modal *w, const rtq_vehicle_linear *lin, rtq_mode *modes
 
 /* The same without eigenvectors, for root loci: dominant is (size_t)-1.
  * The state matrix is split into the diagonal blocks of its block
- * triangular form (strongly connected components), each solved by
- * balancing, dgehrd and a double-shift QR (rtq_modal_hqr.h); a block equal
+ * triangular form (strongly connected components; searched again only
+ * when the zero pattern of A changes), each solved by balancing,
+ * Hessenberg reduction and a double-shift QR (rtq_modal_hqr.h); a block equal
  * bit for bit to one of the previous call on w (a part of the model that
  * does not depend on the speed) reuses its eigenvalues. The eigenvalues
  * agree with rtq_modal_solve's to rounding (about 1e-14 of max |lambda|),
