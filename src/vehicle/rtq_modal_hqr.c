@@ -165,6 +165,8 @@ void rtq_hqr_hessenberg(double *h, size_t n, double *work)
         reflect_right(h, n, k + 1, x, tau, work);
         reflect_left(h, n, k + 1, x, tau);
         x[0] = beta;
+        for (size_t r = 1; r < n - k - 1; r++)
+            x[r] = 0;
     }
 }
 
@@ -433,7 +435,7 @@ RTQ_HQR_CLONES static void sweep(double *h, size_t n, size_t l, size_t m, size_t
 int rtq_hqr_eigenvalues(double *h, size_t n, double *wr, double *wi, double *work)
 {
     const double ulp = DBL_EPSILON, smlnum = DBL_MIN * ((double)n / ulp);
-    for (size_t j = 0; j + 2 < n; j++)          /* dgehrd leaves reflectors here */
+    for (size_t j = 0; j + 2 < n; j++)          /* a Hessenberg form may keep reflectors here */
         for (size_t r = j + 2; r < n; r++)
             AT(h, n, r, j) = 0;
     int itmax = 30 * (int)(n > 10 ? n : 10), since = 0;   /* iterations since a deflation */

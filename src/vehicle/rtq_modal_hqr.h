@@ -6,7 +6,9 @@
  * orders of a vehicle block (tens of states) dhseqr runs dlahqr, whose
  * time goes largely into helper calls (dlarfg, dnrm2, dlapy2, dlamch) for
  * 3-element reflectors. Here balancing, the Hessenberg reduction and the
- * double-shift QR iteration are written out.
+ * double-shift QR iteration are written out (the programs link the
+ * reference BLAS, whose unblocked dgemv/dger made dgehrd a third of the
+ * root locus: docs/performance.md).
  */
 #ifndef RTQ_MODAL_HQR_H
 #define RTQ_MODAL_HQR_H
@@ -26,13 +28,14 @@ void rtq_hqr_balance(double *A, size_t n);
 /* Reduce A (n x n, column-major) in place to upper Hessenberg form H =
  * Q^T A Q by Householder reflectors [Golub & Van Loan, 4th ed., Algorithm
  * 7.4.2; the reflector as LAPACK's dlarfg, applied from the right, then
- * the left, as dgehd2]. Q is not kept: the entries below the subdiagonal
- * are left with the reflectors' vectors (rtq_hqr_eigenvalues ignores
- * them). work: n doubles. Written out (not dgehrd) because at the orders
- * of a vehicle block (tens of states) dgehrd runs the unblocked dgehd2,
- * whose dgemv/dger calls are as fast as the BLAS they are linked with:
- * reference BLAS made the root locus 20 % slower than OpenBLAS. The same
- * bits from every clone (nothing reassociated: fixed partial sums). */
+ * the left, as dgehd2]. Entries below the subdiagonal become 0; Q is not
+ * kept (eigenvalues only). work: n doubles. Written out (not dgehrd)
+ * because at the orders of a vehicle block (tens of states) dgehrd runs
+ * the unblocked dgehd2, whose dgemv/dger calls are only as fast as the
+ * BLAS they are linked with: with the reference BLAS, a third of the root
+ * locus. Four columns per pass over the rows, dot products in four
+ * partial sums: 1.5x the plain loops; the same bits from every clone
+ * (nothing reassociated: the partial sums are fixed in the source). */
 void rtq_hqr_hessenberg(double *A, size_t n, double *work);
 
 /* Eigenvalues of the upper Hessenberg matrix H (n x n, column-major; the
