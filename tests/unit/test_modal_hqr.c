@@ -45,7 +45,7 @@ static void sort_eigs(double complex *z, size_t n)
  * unused one), which is exact for distinct eigenvalues. */
 static double compare(const double *A, size_t n)
 {
-    static double H[NMAX * NMAX], L[NMAX * NMAX], work[NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
+    static double H[NMAX * NMAX], L[NMAX * NMAX], work[3 * NMAX], wr[NMAX], wi[NMAX], lr[NMAX],
         li[NMAX];
     static double complex mine[NMAX], ref[NMAX];
     static int used[NMAX];
@@ -54,7 +54,7 @@ static double compare(const double *A, size_t n)
     memcpy(L, A, n * n * sizeof *A);
     rtq_hqr_balance(H, n);
     rtq_hqr_hessenberg(H, n, work);
-    if (rtq_hqr_eigenvalues(H, n, wr, wi) != 0)
+    if (rtq_hqr_eigenvalues(H, n, wr, wi, work) != 0)
         return -1;
     if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', m, L, m, lr, li, NULL, 1, NULL, 1) != 0)
         return -1;
@@ -146,18 +146,63 @@ static void test_special(void)
     }
     rtq_test_abs(compare(A, n), 0, 1e-3, "Jordan block: eigenvalue 2 (defective)");
     /* 2 x 2 closed forms: complex pair and real roots */
-    double R[4] = {1, -5, 2, 1}, H[4], wr[2], wi[2];         /* [1 2; -5 1] */
+    double R[4] = {1, -5, 2, 1}, H[4], wr[2], wi[2], W[6];         /* [1 2; -5 1] */
     memcpy(H, R, sizeof R);
-    rtq_test_int(rtq_hqr_eigenvalues(H, 2, wr, wi), 0, "2 x 2 converges");
+    rtq_test_int(rtq_hqr_eigenvalues(H, 2, wr, wi, W), 0, "2 x 2 converges");
     rtq_test_rel(wr[0], 1.0, 1e-15, "2 x 2 complex: Re = 1");
     rtq_test_rel(wi[0], sqrt(10.0), 1e-15, "2 x 2 complex: Im = +sqrt(10) first");
     rtq_test_rel(wi[1], -sqrt(10.0), 1e-15, "2 x 2 complex: then -sqrt(10)");
     double S[4] = {4, 1, 2, 3};                               /* [4 2; 1 3]: 5 and 2 */
     memcpy(H, S, sizeof S);
-    rtq_hqr_eigenvalues(H, 2, wr, wi);
+    rtq_hqr_eigenvalues(H, 2, wr, wi, W);
     rtq_test_rel(fmax(wr[0], wr[1]), 5.0, 1e-15, "2 x 2 real: 5");
     rtq_test_rel(fmin(wr[0], wr[1]), 2.0, 1e-15, "2 x 2 real: 2");
     rtq_test_true(wi[0] == 0 && wi[1] == 0, "2 x 2 real: no imaginary parts");
+}
+
+/* rtq_hqr_hessenberg against LAPACK's dgehrd: the same reflectors (dlarfg's
+ * sign convention), so the same Hessenberg matrix to rounding, relative to
+ * max |A|; the entries below the subdiagonal are not part of the result. */
+static void test_hessenberg(void)
+{
+    static double A[NMAX * NMAX], H[NMAX * NMAX], L[NMAX * NMAX], work[NMAX], tau[NMAX];
+    const size_t sizes[] = {1, 2, 3, 4, 5, 9, 31, 60, 80};
+    double worst = 0;
+    for (size_t s = 0; s < sizeof sizes / sizeof *sizes; s++) {
+        size_t n = sizes[s];
+        lapack_int m = (lapack_int)n;
+        double big = 0;
+        for (size_t i = 0; i < n * n; i++)
+            A[i] = uniform() * pow(10.0, 3.0 * uniform()), big = fmax(big, fabs(A[i]));
+        memcpy(H, A, n * n * sizeof *A);
+        memcpy(L, A, n * n * sizeof *A);
+        rtq_hqr_hessenberg(H, n, work);
+        if (n > 0 && LAPACKE_dgehrd(LAPACK_COL_MAJOR, m, 1, m, L, m, tau) != 0)
+            worst = INFINITY;
+        for (size_t c = 0; c < n; c++)
+            for (size_t r = 0; r <= c + 1 && r < n; r++)
+                worst = fmax(worst, fabs(H[c * n + r] - L[c * n + r]) / big);
+    }
+    rtq_test_abs(worst, 0, 1e-13, "Hessenberg form = dgehrd's, 1 .. 80 states");
+    /* a column already reduced (zero below the subdiagonal) is skipped:
+     * an upper triangular matrix comes back unchanged, bit for bit */
+    size_t n = 6;
+    for (size_t c = 0; c < n; c++)
+        for (size_t r = 0; r < n; r++)
+            A[c * n + r] = r <= c ? uniform() : 0;
+    memcpy(H, A, n * n * sizeof *A);
+    rtq_hqr_hessenberg(H, n, work);
+    rtq_test_true(memcmp(H, A, n * n * sizeof *A) == 0, "Hessenberg of a triangular matrix: "
+                  "unchanged");
+    /* entries near the limits of the range: scaled 2-norm, finite result */
+    for (size_t i = 0; i < n * n; i++)
+        A[i] = uniform() * 0x1p600;
+    rtq_hqr_hessenberg(A, n, work);
+    int finite = 1;
+    for (size_t c = 0; c < n; c++)
+        for (size_t r = 0; r <= c + 1 && r < n; r++)
+            finite &= isfinite(A[c * n + r]);
+    rtq_test_true(finite, "Hessenberg of entries ~2^600: finite (scaled norms)");
 }
 
 /* Balancing scales by powers of 2: the diagonal stays bit for bit, and
@@ -190,10 +235,36 @@ static void test_balance(void)
     rtq_test_true(after < 0.01 * before, "balance: off-diagonal norms reduced 100-fold");
 }
 
+/* The scans: max |a| at every position mod 4 and past the last group of
+ * four, NaN and infinities refused; the pattern kept and compared. */
+static void test_scans(void)
+{
+    double a[11], amax = -1;
+    unsigned char pat[11] = {0};
+    int ok = 1;
+    for (size_t at = 0; at < 11; at++) {
+        for (size_t i = 0; i < 11; i++)
+            a[i] = (double)i * 0.25 - 1.0;             /* |a| <= 1.5 */
+        a[at] = -7;
+        ok &= rtq_hqr_max_abs(a, 11, &amax) == 1 && amax == 7;
+    }
+    rtq_test_true(ok, "max |a|: found at every position");
+    a[10] = INFINITY;
+    rtq_test_int(rtq_hqr_max_abs(a, 11, &amax), 0, "max |a|: infinity refused");
+    a[10] = 0, a[5] = NAN;
+    rtq_test_int(rtq_hqr_max_abs(a, 11, &amax), 0, "max |a|: NaN refused");
+    a[5] = 0;
+    rtq_test_int(rtq_hqr_pattern(a, 11, pat), 0, "pattern: new");
+    rtq_test_int(rtq_hqr_pattern(a, 11, pat), 1, "pattern: the same again");
+    rtq_test_true(pat[5] == 0 && pat[10] == 0 && pat[0] == 1, "pattern: a_i != 0");
+    a[5] = 1e-300;
+    rtq_test_int(rtq_hqr_pattern(a, 11, pat), 0, "pattern: one entry no longer 0");
+}
+
 /* The reduction is dgehrd's (the same reflectors, dlarfg's sign choice):
  * the Hessenberg matrices agree to rounding, entries below the subdiagonal
  * are 0, and a matrix already Hessenberg (or of order <= 2) is unchanged. */
-static void test_hessenberg(void)
+static void test_hessenberg_form(void)
 {
     static double A[NMAX * NMAX], H[NMAX * NMAX], R[NMAX * NMAX], tau[NMAX], work[NMAX];
     const size_t sizes[] = {1, 2, 3, 5, 17, 60, 80};
@@ -226,10 +297,12 @@ static void test_hessenberg(void)
 
 int main(void)
 {
-    test_hessenberg();
     test_random();
     test_graded();
     test_special();
+    test_hessenberg();
+    test_hessenberg_form();
     test_balance();
+    test_scans();
     return rtq_test_summary();
 }
