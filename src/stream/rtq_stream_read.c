@@ -19,6 +19,12 @@
 #include <string.h>
 
 #define READ_CHUNK (1u << 20)   /* initial buffer; grows for long lines */
+/* What one fill reads while the header is read: a header is a few hundred
+ * bytes, and a binary body is read straight into the caller's rows, so a
+ * first read of READ_CHUNK would touch 256 fresh pages for nothing (a page
+ * fault costs 15-50 us on a virtual machine: 4-12 ms of every process
+ * that opens a stream). Text bodies read READ_CHUNK at a time. */
+#define HEADER_FILL (16u << 10)
 #define BAD_SHOW 40             /* longest bad cell quoted in a message */
 
 struct rtq_reader {
@@ -31,6 +37,7 @@ struct rtq_reader {
 
     char *buf;                  /* cap + 1 bytes: room for a final NUL */
     size_t cap, pos, end, scan; /* unread data is buf[pos..end) */
+    size_t fill_max;            /* most bytes one fill reads */
     int eof;
     size_t line;                /* lines consumed */
 
@@ -75,7 +82,8 @@ static int fill(rtq_reader *r)
         r->buf = nb;
         r->cap = cap;
     }
-    n = fread(r->buf + r->end, 1, r->cap - r->end, r->f);
+    n = r->cap - r->end < r->fill_max ? r->cap - r->end : r->fill_max;
+    n = fread(r->buf + r->end, 1, n, r->f);
     r->end += n;
     if (n == 0) {
         if (ferror(r->f))
@@ -313,6 +321,7 @@ static int reader_new(rtq_reader **out, FILE *f, const char *name, int own)
     r->name = strdup(name);
     rtq_header_alloc(&r->h);
     r->cap = READ_CHUNK;
+    r->fill_max = HEADER_FILL;
     r->buf = malloc(r->cap + 1);
     if (!r->name || !r->h || !r->buf) {
         rtq_reader_free(r);
@@ -322,6 +331,7 @@ static int reader_new(rtq_reader **out, FILE *f, const char *name, int own)
         rtq_reader_free(r);
         return st;
     }
+    r->fill_max = SIZE_MAX;
     *out = r;
     return RTQ_SUCCESS;
 }

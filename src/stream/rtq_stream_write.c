@@ -1,7 +1,7 @@
 /* rtq_stream_write.c — the stream writer (format: docs/stream.md).
  *
- * Output goes through one big buffer and fwrite(); binary blocks larger than
- * the buffer go straight to fwrite().  The first write error is kept and
+ * Output goes through one big buffer and fwrite(); binary blocks of
+ * BINARY_DIRECT bytes or more go straight to fwrite().  The first write error is kept and
  * returned by every later call, and by rtq_writer_close at the latest.
  */
 #include "rtq_stream.h"
@@ -16,6 +16,13 @@
 #include <string.h>
 
 #define WRITE_BUF (1u << 20)
+/* Binary rows: blocks from BINARY_DIRECT bytes on go straight to fwrite,
+ * smaller ones are gathered in the first BINARY_BUF bytes of the buffer.
+ * Copying every block into the whole buffer first touched its 256 pages
+ * (a page fault is 15-50 us on a virtual machine: 4-12 ms of a short run)
+ * and copied every byte once more; text needs the whole buffer. */
+#define BINARY_DIRECT (32u << 10)
+#define BINARY_BUF (64u << 10)
 
 struct rtq_writer {
     FILE *f;
@@ -327,7 +334,9 @@ static int binary_block(rtq_writer *w, const double *rows, size_t nrows)
     }
     (void)n;
 #else
-    if (n <= w->cap / 4) {
+    if (n < BINARY_DIRECT) {
+        if (w->len + n > BINARY_BUF && (st = flush_buf(w)) != RTQ_SUCCESS)
+            return st;
         if ((st = reserve(w, n)) != RTQ_SUCCESS)
             return st;
         memcpy(w->buf + w->len, rows, n);
