@@ -83,6 +83,7 @@ static const char doc[] =
 "  into a filter, wrong domain); 4 numerical failure (NaN or inf from finite\n"
 "  input: overflow); 5 I/O.\n";
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -490,9 +491,13 @@ static void setup(run *r, const rtq_reader *in)
 
 /* ------------------------------------------------------------ processing */
 
-/* Filters cannot cross gaps: a NaN is an error naming column and x. */
+/* Filters cannot cross gaps: a NaN is an error naming column and x. The
+ * rows are scanned only once rtq_cli_read has seen a NaN in the input (its
+ * vector scan of every block); then this names the first one. */
 static void check_gaps(run *r, const rtq_reader *in, const double *rows, size_t n)
 {
+    if (!r->cli->input_nan)
+        return;
     for (size_t i = 0; i < n; i++)
         for (size_t j = 1; j < r->ncols; j++)
             if (isnan(rows[i * r->ncols + j]))
@@ -545,36 +550,129 @@ static void causal(run *r, double *rows, size_t n)
         rtq_filter_apply(r->iir, r->state[j], rows + j, n, r->ncols);
 }
 
-/* Zero-phase and brick-wall filters: the whole record in memory. */
-static void whole_record(run *r, rtq_reader *in, rtq_filter_grid *g,
-                         double *first, size_t n, size_t cap)
+/* Zero-phase and brick-wall filters: the whole record in memory, planar
+ * (column after column, so the filters run on contiguous samples). When
+ * the input is a binary file (rtq_cli_binary_file), column 0 (x) is not
+ * kept: the output rows take it from the grid when every x was on it bit
+ * for bit (rtq_filter_grid_x), else from the file, mapped; only the
+ * filtered columns are fresh memory (80 MB instead of the rows' 160 MB for 10^7 rows of x, z:
+ * first touches of fresh memory, not the filter, were most of the run). */
+typedef struct {
+    run *r;
+    const rtq_filter_grid *g;
+    double *cols;              /* column j at cols + (j - first) * cap */
+    size_t cap, n, first;      /* first: 1 when x comes from the map */
+    const unsigned char *map;  /* the input file mapped when x is off the grid */
+    size_t map_bytes;
+    double *block;             /* BLOCK_ROWS rows for the output */
+} record;
+
+static double *record_column(const record *rec, size_t j)
 {
-    size_t nc = r->ncols;
-    double *all = rtq_cli_grow_values(r->cli, NULL, 0, cap * nc);
-    memcpy(all, first, n * nc * sizeof *all);
-    for (;;) {
-        if (n + BLOCK_ROWS > cap) {
-            all = rtq_cli_grow_values(r->cli, all, n * nc, 2 * cap * nc);
-            cap *= 2;
-        }
-        size_t m = rtq_cli_read(r->cli, in, all + n * nc, BLOCK_ROWS);
-        if (m == 0)
-            break;
-        rtq_cli_check(r->cli, rtq_filter_grid_check(g, all + n * nc, m, nc));
-        check_gaps(r, in, all + n * nc, m);
-        n += m;
+    return rec->cols + (j - rec->first) * rec->cap;
+}
+
+/* Room for cap rows: a new buffer, the columns kept so far copied over. */
+static void record_grow(record *rec, size_t cap)
+{
+    size_t kept = rec->r->ncols - rec->first;
+    double *cols = rtq_cli_grow_values(rec->r->cli, NULL, 0, kept * cap);
+    for (size_t k = 0; rec->cols && k < kept; k++)
+        memcpy(cols + k * cap, rec->cols + k * rec->cap, rec->n * sizeof *cols);
+    free(rec->cols);
+    rec->cols = cols;
+    rec->cap = cap;
+}
+
+static void record_keep(record *rec, const double *rows, size_t m)
+{
+    size_t nc = rec->r->ncols;
+    if (rec->n + m > rec->cap)
+        record_grow(rec, 2 * rec->cap > rec->n + m ? 2 * rec->cap : rec->n + m);
+    for (size_t j = rec->first; j < nc; j++) {
+        double *c = record_column(rec, j) + rec->n;
+        for (size_t i = 0; i < m; i++)
+            c[i] = rows[i * nc + j];
     }
-    r->rows_in = n;
-    for (size_t j = 1; j < nc; j++) {
-        int status = r->iir ? rtq_filter_zero_phase(r->iir, all + j, n, nc,
-                                                    rtq_filter_padlen(r->iir))
-                            : rtq_filter_brickwall(all + j, n, nc, r->brick_f1,
-                                                   r->brick_f2);
+    rec->n += m;
+}
+
+/* The filtered columns, two at a time where the filter interleaves two
+ * recursions (rtq_filter_zero_phase2: the same bits as one at a time). */
+static void record_filter(record *rec)
+{
+    run *r = rec->r;
+    size_t n = rec->n;
+    for (size_t j = 1; j < r->ncols; j++) {
+        double *c = record_column(rec, j);
+        int status;
+        if (!r->iir)
+            status = rtq_filter_brickwall(c, n, 1, r->brick_f1, r->brick_f2);
+        else if (j + 1 < r->ncols)
+            status = rtq_filter_zero_phase2(r->iir, c, record_column(rec, ++j), n,
+                                            rtq_filter_padlen(r->iir));
+        else
+            status = rtq_filter_zero_phase(r->iir, c, n, 1, rtq_filter_padlen(r->iir));
         rtq_cli_check(r->cli, status);
     }
-    for (size_t i = 0; i < n; i += BLOCK_ROWS)
-        downstream(r, all + i * nc, n - i < BLOCK_ROWS ? n - i : BLOCK_ROWS);
-    free(all);
+}
+
+/* The rows again, block by block, x from the map or from column 0. */
+static int record_out(void *ctx)
+{
+    record *rec = ctx;
+    run *r = rec->r;
+    size_t nc = r->ncols;
+    int from_grid = rec->first == 1 && rec->g->exact;
+    const unsigned char *x = rec->first == 1 && !from_grid
+                             ? rtq_cli_mapped_rows(r->cli, rec->map, rec->map_bytes, rec->n, nc)
+                             : NULL;
+    for (size_t i0 = 0; i0 < rec->n; i0 += BLOCK_ROWS) {
+        size_t m = rec->n - i0 < BLOCK_ROWS ? rec->n - i0 : BLOCK_ROWS;
+        double *b = rec->block;
+        for (size_t j = rec->first; j < nc; j++) {
+            const double *c = record_column(rec, j) + i0;
+            for (size_t i = 0; i < m; i++)
+                b[i * nc + j] = c[i];
+        }
+        if (from_grid)
+            rtq_filter_grid_fill(rec->g, i0, m, b, nc);
+        for (size_t i = 0; x && i < m; i++)
+            memcpy(&b[i * nc], x + ((i0 + i) * nc) * sizeof(double), sizeof(double));
+        downstream(r, b, m);
+    }
+    return RTQ_SUCCESS;
+}
+
+static void whole_record(run *r, rtq_reader *in, rtq_filter_grid *g,
+                         double *block, size_t n, size_t cap, const char *path)
+{
+    record rec = {.r = r, .g = g, .block = block};
+    rec.first = rtq_cli_binary_file(path, in) ? 1 : 0;
+    record_grow(&rec, cap);
+    while (n > 0) {
+        record_keep(&rec, block, n);
+        if ((n = rtq_cli_read(r->cli, in, block, BLOCK_ROWS)) > 0) {
+            rtq_cli_check(r->cli, rtq_filter_grid_check(g, block, n, r->ncols));
+            check_gaps(r, in, block, n);
+        }
+    }
+    r->rows_in = rec.n;
+    record_filter(&rec);
+    int status;
+    if (rec.first == 1 && !g->exact) {          /* x off the grid: from the file */
+        rec.map = rtq_cli_map_binary(path, in, &rec.map_bytes);
+        if (!rec.map)
+            rtq_cli_fail(r->cli, RTQ_EXIT_IO, "cannot map %s again to copy its x column: %s",
+                         rtq_reader_name(in), strerror(errno));
+        status = rtq_cli_mapped_call(record_out, &rec);
+    } else {
+        status = record_out(&rec);
+    }
+    if (status != RTQ_SUCCESS)
+        rtq_cli_fail(r->cli, RTQ_EXIT_IO, "%s (%s)", rtq_error_message(), rtq_reader_name(in));
+    rtq_cli_unmap(rec.map, rec.map_bytes);
+    free(rec.cols);
 }
 
 static void streamed(run *r, rtq_reader *in, rtq_filter_grid *g, double *block,
@@ -645,7 +743,8 @@ int main(int argc, char **argv)
     if ((r.iir && o.zero_phase) || o.sel == SEL_BRICK) {
         check_gaps(&r, in, block, n);
         const char *path = optind < argc ? argv[optind] : NULL;
-        whole_record(&r, in, &g, block, n, rtq_cli_rows_hint(path, in, r.ncols, BLOCK_ROWS));
+        whole_record(&r, in, &g, block, n, rtq_cli_rows_hint(path, in, r.ncols, BLOCK_ROWS),
+                     path);
     } else {
         streamed(&r, in, &g, block, n, uniform);
     }

@@ -272,28 +272,11 @@ static void read_columns(input *in, rtq_reader *r, const char *path, const chan 
  * then reads the channels from the rows in the page cache (no copy of the
  * record, no fresh pages; 0.8 GB for 1000 km at 0.25 m). The rows are
  * still read through the reader first, for its checks. NULL when the input
- * is stdin, text, not little-endian like this machine, or cannot be mapped:
- * the columns are read then. */
-static void map_binary(input *in, const rtq_reader *r, const char *path)
-{
-    const uint16_t one = 1;
-    const char *enc = rtq_header_get(in->h, "encoding");
-    unsigned char host_le = 0;
-    memcpy(&host_le, &one, 1);
-    if (!path || strcmp(path, "-") == 0 || !rtq_reader_is_binary(r) || !host_le || !enc
-        || strcmp(enc, "f64le") != 0)
-        return;
-    in->map = rtq_cli_map_file(path, &in->map_bytes);
-}
-
-/* The first row of the mapped file: its rows are the last nrows rows of
- * ncols doubles (the reader has read them all and refuses a partial row). */
+ * is stdin, text, not little-endian like this machine, or cannot be mapped
+ * (rtq_cli_map_binary): the columns are read then. */
 static const unsigned char *mapped_rows(const input *in)
 {
-    size_t bytes = in->nrows * in->ncols * sizeof(double);
-    if (bytes > in->map_bytes)
-        rtq_cli_fail(in->cli, RTQ_EXIT_IO, "the input changed while it was read");
-    return in->map + (in->map_bytes - bytes);
+    return rtq_cli_mapped_rows(in->cli, in->map, in->map_bytes, in->nrows, in->ncols);
 }
 
 static double section_length(rtq_cli *cli, const options *o, double kmh)
@@ -556,7 +539,7 @@ int main(int argc, char **argv)
     size_t nch = 0;
     resolve_channels(&in, &w, &a, &ay, &az, ch, &nch);
     int time = time_domain(&in);
-    map_binary(&in, r, optind < argc ? argv[optind] : NULL);
+    in.map = rtq_cli_map_binary(optind < argc ? argv[optind] : NULL, r, &in.map_bytes);
     read_columns(&in, r, optind < argc ? argv[optind] : NULL, ch, nch, time);
     if (in.nrows < 2)
         rtq_cli_fail(&cli, RTQ_EXIT_DATA, "%zu rows: too few to process", in.nrows);

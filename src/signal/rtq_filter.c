@@ -15,6 +15,7 @@
 #include <complex.h>
 #include <fftw3.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -616,7 +617,90 @@ void rtq_filter_grid_init(rtq_filter_grid *g, double dx, const char *name)
     g->x0 = 0.0;
     g->dx = dx > 0.0 ? dx : 0.0;
     g->n = 0;
+    g->exact = 1;
     g->name = name ? name : "stdin";
+}
+
+typedef double grid_v2d __attribute__((vector_size(16)));
+typedef long long grid_v2m __attribute__((vector_size(16)));
+
+/* The row numbers are far below 2^63: converted as signed, one instruction
+ * on x86-64 (an unsigned 64-bit conversion is a branchy sequence there), the
+ * same double. */
+static double grid_expect(const rtq_filter_grid *g, size_t i)
+{
+    return g->x0 + (double)(int64_t)i * g->dx;
+}
+
+double rtq_filter_grid_x(const rtq_filter_grid *g, size_t i)
+{
+    return i == 0 ? g->x0 : grid_expect(g, i);
+}
+
+void rtq_filter_grid_fill(const rtq_filter_grid *g, size_t first, size_t n, double *x,
+                          size_t stride)
+{
+    size_t i = 0;
+    if (first == 0 && n > 0)
+        x[i++ * stride] = g->x0;
+    /* grid_expect's values; the row numbers count in doubles, exactly
+     * (< 2^53), two a step so that no sum waits on the previous one */
+    double k = (double)(int64_t)(first + i);
+    const grid_v2d x0 = {g->x0, g->x0}, dx = {g->dx, g->dx}, two = {2.0, 2.0};
+    grid_v2d kv = {k, k + 1.0};
+    for (; i + 2 <= n; i += 2, kv += two) {
+        grid_v2d e = x0 + kv * dx;
+        x[i * stride] = e[0];
+        x[(i + 1) * stride] = e[1];
+    }
+    if (i < n)
+        x[i * stride] = grid_expect(g, first + i);
+}
+
+/* x is the expected value bit for bit. */
+static int same_bits(double x, double expect)
+{
+    uint64_t a, b;
+    memcpy(&a, &x, sizeof a);
+    memcpy(&b, &expect, sizeof b);
+    return a == b;
+}
+
+/* The tests of rtq_filter_grid_check on rows whose x0 and dx are known,
+ * two rows a step (GCC vector extensions: SSE2 on x86-64), no branch per
+ * row: *ok when every row is within the tolerance, *exact when every x is
+ * the expected value bit for bit. The row numbers count in a vector of
+ * doubles (integers far below 2^53: exact), so expect is grid_expect's. */
+static void grid_scan(const rtq_filter_grid *g, const double *rows, size_t nrows,
+                      size_t ncols, int *ok, int *exact)
+{
+    const grid_v2d x0 = {g->x0, g->x0}, dx = {g->dx, g->dx}, two = {2.0, 2.0};
+    const grid_v2d tol = {1e-6 * g->dx, 1e-6 * g->dx};
+    const grid_v2m abs_mask = {INT64_MAX, INT64_MAX}, sign_mask = ~abs_mask;
+    double k = (double)(int64_t)g->n;
+    grid_v2d kv = {k, k + 1.0};
+    grid_v2m in = {-1, -1}, equal = {-1, -1}, signs = {0, 0};
+    size_t r = 0;
+    for (; r + 2 <= nrows; r += 2) {
+        grid_v2d x = {rows[r * ncols], rows[(r + 1) * ncols]};
+        grid_v2d e = x0 + kv * dx;
+        grid_v2d d = (grid_v2d)((grid_v2m)(x - e) & abs_mask);
+        in &= d <= tol;                            /* false for NaN */
+        /* the same bits: equal as numbers (not NaN) with the same sign
+         * (+0 == -0); no 64-bit integer compare, which SSE2 lacks */
+        equal &= x == e;
+        signs |= ((grid_v2m)x ^ (grid_v2m)e) & sign_mask;
+        kv += two;
+    }
+    int all_in = (in[0] & in[1]) != 0;
+    int all_same = (equal[0] & equal[1]) != 0 && (signs[0] | signs[1]) == 0;
+    for (; r < nrows; r++) {
+        double x = rows[r * ncols], e = grid_expect(g, g->n + r);
+        all_in &= fabs(x - e) <= 1e-6 * g->dx;
+        all_same &= same_bits(x, e);
+    }
+    *ok = all_in;
+    *exact = all_same;
 }
 
 int rtq_filter_grid_check(rtq_filter_grid *g, const double *rows, size_t nrows,
@@ -625,14 +709,11 @@ int rtq_filter_grid_check(rtq_filter_grid *g, const double *rows, size_t nrows,
     if (g->n >= 2 || (g->n == 1 && g->dx != 0.0)) {
         /* dx known: the same tests without a branch per row; the loop
          * below runs only to name a bad row */
-        double tol = 1e-6 * g->dx;
-        int ok = 1;
-        for (size_t r = 0; r < nrows; r++) {
-            double expect = g->x0 + (double)(g->n + r) * g->dx;
-            ok &= fabs(rows[r * ncols] - expect) <= tol;
-        }
+        int ok, exact;
+        grid_scan(g, rows, nrows, ncols, &ok, &exact);
         if (ok) {
             g->n += nrows;
+            g->exact &= exact;
             return RTQ_SUCCESS;
         }
     }
@@ -644,11 +725,12 @@ int rtq_filter_grid_check(rtq_filter_grid *g, const double *rows, size_t nrows,
         }
         if (g->n == 1 && g->dx == 0.0)
             g->dx = x - g->x0;
-        double expect = g->x0 + (double)g->n * g->dx;
+        double expect = grid_expect(g, g->n);
         if (!(fabs(x - expect) <= 1e-6 * g->dx))
             return rtq_error(RTQ_EDATA, "x not uniform: %.17g where %.17g was expected "
                              "for dx %.17g (%s, row %zu)", x, expect, g->dx, g->name,
                              g->n + 1);
+        g->exact &= same_bits(x, expect);
     }
     return RTQ_SUCCESS;
 }

@@ -101,11 +101,21 @@ int rtq_filter_brickwall(double *x, size_t n, size_t stride, double f1, double f
 typedef struct {
     double x0, dx;
     size_t n;          /* rows seen */
+    int exact;         /* every x seen is rtq_filter_grid_x(g, row), bit for bit */
     const char *name;  /* stream name for messages */
 } rtq_filter_grid;
 
 void rtq_filter_grid_init(rtq_filter_grid *g, double dx, const char *name);
 int rtq_filter_grid_check(rtq_filter_grid *g, const double *rows, size_t nrows,
                           size_t ncols);
+
+/* x of row i on the grid: x0 for row 0, else x0 + i*dx (what the check
+ * compares with). Where g->exact, this is the input's x, so a tool that
+ * holds a whole record need not keep that column. */
+double rtq_filter_grid_x(const rtq_filter_grid *g, size_t i);
+
+/* rtq_filter_grid_x of rows first .. first + n - 1 into x[0], x[stride], ... */
+void rtq_filter_grid_fill(const rtq_filter_grid *g, size_t first, size_t n, double *x,
+                          size_t stride);
 
 #endif

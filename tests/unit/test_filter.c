@@ -284,6 +284,51 @@ static void test_grid(void)
     rtq_test_int(rtq_filter_grid_check(&g, rows, 2, 2), RTQ_EDATA, "header dx disagrees");
 }
 
+/* g.exact and rtq_filter_grid_fill: the x of every row again, bit for bit,
+ * from blocks of odd and even lengths (the vector loops' tails), and exact
+ * turning off for a value within the tolerance but off the grid, or -0
+ * where the grid gives +0. */
+static void test_grid_exact(void)
+{
+    enum { N = 1001 };
+    static double rows[2 * N], x[N];
+    for (size_t i = 0; i < N; i++) {
+        rows[2 * i] = -12.5 + (double)i * 0.1;
+        rows[2 * i + 1] = 1;
+    }
+    rtq_filter_grid g;
+    rtq_filter_grid_init(&g, 0.1, "t.rtq");      /* dx of the rows' formula */
+    int ok = 1;
+    for (size_t i = 0, m = 1; i < N; i += m, m = m % 7 + 2)
+        ok &= rtq_filter_grid_check(&g, rows + 2 * i, i + m > N ? N - i : m, 2) == RTQ_SUCCESS;
+    rtq_test_true(ok && g.exact, "x0 + i dx rows are exact");
+    rtq_filter_grid_fill(&g, 0, 500, x, 1);
+    rtq_filter_grid_fill(&g, 500, N - 500, x + 500, 1);
+    rtq_test_true(memcmp(x, rows, sizeof(double)) == 0, "fill: row 0");
+    int same = 1;
+    for (size_t i = 0; i < N; i++)
+        same &= memcmp(&x[i], &rows[2 * i], sizeof x[i]) == 0 &&
+                memcmp(&x[i], &(double){rtq_filter_grid_x(&g, i)}, sizeof x[i]) == 0;
+    rtq_test_true(same, "fill and grid_x give every x bit for bit");
+
+    rtq_filter_grid_init(&g, 0, "t.rtq");      /* dx = x1 - x0 is not 0.1 */
+    rtq_filter_grid_check(&g, rows, N, 2);
+    rtq_test_true(!g.exact, "dx from two rows that is not the formula's: not exact");
+    rows[2 * 600] = nextafter(rows[2 * 600], 1e9);     /* within the tolerance */
+    rtq_filter_grid_init(&g, 0.1, "t.rtq");
+    rtq_test_int(rtq_filter_grid_check(&g, rows, N, 2), RTQ_SUCCESS, "one ulp off passes");
+    rtq_test_true(!g.exact, "one ulp off is not exact");
+
+    double z[] = {-0.5, 0, -0.25, 0, -0.0, 0, 0.25, 0, 0.5, 0};
+    rtq_filter_grid_init(&g, 0.25, "t.rtq");
+    rtq_test_int(rtq_filter_grid_check(&g, z, 5, 2), RTQ_SUCCESS, "-0 on the grid passes");
+    rtq_test_true(!g.exact, "-0 where the grid gives +0 is not exact");
+    z[4] = 0.0;
+    rtq_filter_grid_init(&g, 0.25, "t.rtq");
+    rtq_filter_grid_check(&g, z, 5, 2);
+    rtq_test_true(g.exact, "+0 is exact");
+}
+
 /* ------------------------------------------------------------ sliding */
 
 /* Push n rows of ncols in blocks of `block` rows; collect outputs. */
@@ -605,6 +650,7 @@ int main(void)
     test_streaming_and_steady();
     test_brickwall();
     test_grid();
+    test_grid_exact();
     test_sliding_mean_sine();
     test_sliding_linear();
     test_resample();

@@ -1014,6 +1014,33 @@ void rtq_cli_unmap(const unsigned char *map, size_t bytes)
         munmap((void *)(uintptr_t)map, bytes);
 }
 
+int rtq_cli_binary_file(const char *path, const rtq_reader *r)
+{
+    const uint16_t one = 1;
+    unsigned char host_le = 0;
+    memcpy(&host_le, &one, 1);
+    const char *enc = rtq_header_get(rtq_reader_header(r), "encoding");
+    struct stat st;
+    return path && strcmp(path, "-") != 0 && rtq_reader_is_binary(r) && host_le && enc
+           && strcmp(enc, "f64le") == 0 && stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+const unsigned char *rtq_cli_map_binary(const char *path, const rtq_reader *r,
+                                        size_t *bytes)
+{
+    *bytes = 0;
+    return rtq_cli_binary_file(path, r) ? rtq_cli_map_file(path, bytes) : NULL;
+}
+
+const unsigned char *rtq_cli_mapped_rows(rtq_cli *cli, const unsigned char *map,
+                                         size_t bytes, size_t nrows, size_t ncols)
+{
+    size_t need = nrows * ncols * sizeof(double);
+    if (need > bytes)
+        rtq_cli_fail(cli, RTQ_EXIT_IO, "the input changed while it was read");
+    return map + (bytes - need);
+}
+
 static sigjmp_buf mapped_jump;
 static volatile sig_atomic_t mapped_guarded;
 

@@ -261,6 +261,22 @@ size_t rtq_cli_rows_hint(const char *path, const rtq_reader *in, size_t ncols, s
 const unsigned char *rtq_cli_map_file(const char *path, size_t *bytes);
 void rtq_cli_unmap(const unsigned char *map, size_t bytes);
 
+/* Whether the rows of reader r (opened on path) could be used in place: a
+ * binary stream (f64le) in a regular file on a little-endian host. */
+int rtq_cli_binary_file(const char *path, const rtq_reader *r);
+
+/* That file mapped as above when rtq_cli_binary_file; NULL otherwise
+ * (stdin, text, a big-endian host, mmap refused): use the rows read then. */
+const unsigned char *rtq_cli_map_binary(const char *path, const rtq_reader *r,
+                                        size_t *bytes);
+
+/* The first of the last nrows rows of ncols doubles of a mapped binary
+ * stream whose rows the reader has read (it refuses a partial row, so they
+ * end the file); 8-byte values, not necessarily aligned (memcpy them).
+ * Exits when the file is shorter than that now. */
+const unsigned char *rtq_cli_mapped_rows(rtq_cli *cli, const unsigned char *map,
+                                         size_t bytes, size_t nrows, size_t ncols);
+
 /* fn(ctx) with its reads of mapped files guarded: a SIGBUS meanwhile (a
  * page of a mapped file that another program truncated: the kernel has no
  * data for it) returns RTQ_EIO, "a mapped input file became shorter while
