@@ -14,9 +14,10 @@
 #     CC_STEP=1 gives one row a second). rtq does it as a user would, with two
 #     commands (--index en12299, --index cc), so it reads and weights the
 #     record twice; bench_comfort.py nmvcc does both in one pass.
-# Every time is the best of REPS runs (default 3), in wall seconds and in
-# CPU seconds (user + system: the machine is shared, so wall time measures
-# the neighbours too); the load average is printed before and after, the
+# Every time is the best of REPS runs (default 9), in wall seconds and in
+# CPU seconds (user + system from the child's rusage, to the microsecond:
+# bench_best in lib.sh; the machine is shared, so wall time measures the
+# neighbours too), every run writing a new output file; the load average is printed before and after, the
 # python + scipy start-up time for reference. The CPU-time ratio of N_MV +
 # C_C is the "N_MV + C_C" row of the make bench summary (target 8, issue 18).
 # Max RSS of rtq-comfort is printed too (bounded: it reads in blocks).
@@ -31,27 +32,22 @@ bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 N=${N:-10000000}
 HOURS=${HOURS:-1}
-REPS=${REPS:-3}
+REPS=${REPS:-9}
 CC_STEP=${CC_STEP:-}
 . "$here/lib.sh"
 bench_need_python bench_comfort.sh numpy scipy.signal
 bench_need_time bench_comfort.sh
 bench_tmpdir bench-comfort
 
-best() {    # OUT CMD...: run REPS times; secs, cpu = the fastest, rss_mb the peak
-    local b="" c="" r=0 i t0 t1 out=$1 u s m
+best() {    # OUT CMD...: secs, cpu = the fastest of REPS runs (rusage), rss_mb one more run's
+    local out=$1 m
     shift
-    for ((i = 0; i < REPS; i++)); do
-        rm -f "$tmp"/*.out.bin
-        t0=$(date +%s.%N)
-        /usr/bin/time -f "%U %S %M" -o "$tmp/cpu" "$@" > "$out"
-        t1=$(date +%s.%N)
-        read -r u s m < "$tmp/cpu"
-        b=$(awk -v a="$t0" -v t="$t1" -v b="$b" 'BEGIN { w = t - a; printf "%.3f", (b == "" || w < b) ? w : b }')
-        c=$(awk -v u="$u" -v s="$s" -v c="$c" 'BEGIN { w = u + s; printf "%.3f", (c == "" || w < c) ? w : c }')
-        r=$(awk -v a="$m" -v b="$r" 'BEGIN { a /= 1024; printf "%.1f", (a > b ? a : b) }')
-    done
-    secs=$b cpu=$c rss_mb=$r
+    RM="$tmp/*.out.bin" bench_best "$out" "$@"
+    secs=$(awk -v w="$wall" 'BEGIN { printf "%.3f", w }') cpu=$(awk -v c="$cpu" 'BEGIN { printf "%.4f", c }')
+    rm -f "$tmp"/*.out.bin
+    /usr/bin/time -f "%M" -o "$tmp/rss" "$@" > "$out"
+    m=$(cat "$tmp/rss")
+    rss_mb=$(awk -v a="$m" 'BEGIN { printf "%.1f", a / 1024 }')
 }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", (a > 0 ? b / a : 0) }'; }
 load() { cut -d' ' -f1-3 /proc/loadavg; }
@@ -82,7 +78,7 @@ best /dev/null "$bin/rtq-comfort" --index cc --x ax --y ay --z az "${step[@]}" -
 c_secs=$secs c_cpu=$cpu c_rss=$rss_mb
 cp "$tmp/cc_rtq.out.bin" "$tmp/cc_rtq.bin"
 e_rtq=$(awk -v a="$n_secs" -v b="$c_secs" 'BEGIN { printf "%.3f", a + b }')
-e_rtq_cpu=$(awk -v a="$n_cpu" -v b="$c_cpu" 'BEGIN { printf "%.3f", a + b }')
+e_rtq_cpu=$(awk -v a="$n_cpu" -v b="$c_cpu" 'BEGIN { printf "%.4f", a + b }')
 best "$tmp/nmv_py.txt" "$PY" "$here/bench_comfort.py" nmvcc "$tmp/three.bin" \
     "$tmp/cc_py.out.bin" "${CC_STEP:-0}"
 e_py=$secs e_py_cpu=$cpu

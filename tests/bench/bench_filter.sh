@@ -8,9 +8,11 @@
 #   rtq-filter --band 3:25 --zero-phase --binary     the whole process, binary
 #                                                vs  python fromfile +
 #                                                    sosfiltfilt + tofile
-# Every figure is CPU seconds (user + system; the machine is shared, so wall
-# time measures the neighbours too), best of REPS runs (default 3); wall
-# seconds are printed for reference. It checks that both results agree (max
+# Every figure is CPU seconds (user + system, from the child's rusage to the
+# microsecond: bench_best in lib.sh; the machine is shared, so wall time
+# measures the neighbours too), best of REPS runs (default 9), rtq and the
+# peer alternately, each run writing a new file; wall seconds are printed
+# for reference. It checks that both results agree (max
 # deviation relative to the peak; the library's and the tool's values bit for
 # bit) and records two rows of the make bench summary: "zero-phase
 # Butterworth" (target 3) and "filter pipeline" (target 8).
@@ -25,7 +27,7 @@ bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/../.." && pwd)
 N=${N:-10000000}
-REPS=${REPS:-3}
+REPS=${REPS:-9}
 . "$here/lib.sh"
 bench_need_python bench_filter.sh numpy scipy.signal
 bench_need_time bench_filter.sh
@@ -70,17 +72,17 @@ cc -O2 -std=c17 -D_GNU_SOURCE -Wall -Wextra -Werror -I"$src/src/signal" -I"$src/
    "$here/bench_filter.c" "$bin/../lib/librtq.a" -lfftw3 -lgsl -lgslcblas -lm \
    -o "$tmp/bench_filter"
 
-# cpu_timed OUT CMD...: sets cpu (user + system s), wall (s), rss_mb
+# cpu_timed OUT CMD...: one run; sets cpu (user + system s, rusage to the
+# microsecond: bench_best) and wall (s)
 cpu_timed() {
-    local out=$1 t0 t1 u s m
+    REPS=1 bench_best "$@"
+}
+# rss OUT CMD...: max RSS (MB) of one more run, in rss_mb
+rss() {
+    local out=$1
     shift
-    t0=$(date +%s.%N)
-    /usr/bin/time -f "%U %S %M" -o "$tmp/cpu" "$@" > "$out"
-    t1=$(date +%s.%N)
-    wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
-    read -r u s m < "$tmp/cpu"
-    cpu=$(awk -v u="$u" -v s="$s" 'BEGIN { printf "%.3f", u + s }')
-    rss_mb=$(awk -v m="$m" 'BEGIN { printf "%.1f", m / 1024 }')
+    /usr/bin/time -f %M -o "$tmp/rss" "$@" > "$out"
+    rss_mb=$(awk '{ printf "%.1f", $1 / 1024 }' "$tmp/rss")
 }
 lower() { awk -v a="$1" -v b="$2" 'BEGIN { print (b == "" || a + 0 < b + 0) ? a : b }'; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", (b > 0 ? a / b : 0) }'; }
@@ -91,13 +93,18 @@ for ((i = 0; i < REPS; i++)); do
     "$tmp/bench_filter" "$tmp/in.bin" 1 "$tmp/kernel.f64" > "$tmp/kernel.out"
     read -r k _ < "$tmp/kernel.out"
     k_rtq=$(lower "$k" "$k_rtq")
+    rm -f "$tmp/rtq.bin" "$tmp/scipy.bin"       # each run writes a new file
     cpu_timed "$tmp/rtq.bin" "$bin/rtq-filter" --band 3:25 --order 4 --zero-phase --binary "$tmp/in.bin"
-    r_cpu=$(lower "$cpu" "$r_cpu") r_wall=$(lower "$wall" "$r_wall") rtq_rss=$rss_mb
+    r_cpu=$(lower "$cpu" "$r_cpu") r_wall=$(lower "$wall" "$r_wall")
     cpu_timed "$tmp/scipy.out" "$PY" "$tmp/scipy_filter.py" "$tmp/in.bin" "$tmp/scipy.bin"
-    p_cpu=$(lower "$cpu" "$p_cpu") p_wall=$(lower "$wall" "$p_wall") py_rss=$rss_mb
+    p_cpu=$(lower "$cpu" "$p_cpu") p_wall=$(lower "$wall" "$p_wall")
     read -r _ pf < "$tmp/scipy.out"
     p_filter=$(lower "$pf" "$p_filter")
 done
+rss "$tmp/rtq.bin" "$bin/rtq-filter" --band 3:25 --order 4 --zero-phase --binary "$tmp/in.bin"
+rtq_rss=$rss_mb
+rss "$tmp/scipy.out" "$PY" "$tmp/scipy_filter.py" "$tmp/in.bin" "$tmp/scipy.bin"
+py_rss=$rss_mb
 
 dev=$("$PY" - "$tmp/rtq.bin" "$tmp/scipy.bin" "$tmp/kernel.f64" <<'EOF'
 import sys, numpy as np

@@ -4,6 +4,12 @@
 #   bench_need_time NAME               /usr/bin/time (peak memory) must exist
 #   bench_tmpdir NAME                  sets tmp to a fresh directory, removed on exit
 #   timed OUT CMD...                   runs CMD with stdout to OUT; sets secs, rss_mb
+#   bench_best OUT CMD...              runs CMD REPS times (default 3) with stdout
+#                                      to OUT; sets wall and cpu, each the best, in
+#                                      seconds from the child's rusage (best_run.py:
+#                                      to the microsecond; GNU time counts CPU in
+#                                      10 ms steps, 10-30 % of a short process).
+#                                      RM=GLOB removes those files before each run.
 #   bench_record PATH PEER RTQ PEERV UNIT RATIO TARGET
 #                                      one row of make bench's summary table:
 #                                      the path measured, the peer, rtq's and the
@@ -17,6 +23,7 @@
 
 PY=${PY:-/usr/bin/python3}
 export LC_ALL=C
+bench_lib_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 
 bench_need_python() {
     local name=$1
@@ -51,6 +58,13 @@ timed() {
     t1=$(date +%s.%N)
     secs=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
     rss_mb=$(awk '{ v = $1 } END { printf "%.1f", v / 1024 }' "$tmp/rss")
+}
+
+bench_best() {
+    local out=$1 res
+    shift
+    res=$(REPS=${REPS:-3} "$PY" "$bench_lib_dir/best_run.py" "$out" "$@") || exit 1
+    read -r wall cpu <<< "$res"
 }
 
 bench_record() {

@@ -28,6 +28,8 @@ import subprocess
 import sys
 import time
 
+import best_run   # tests/bench/best_run.py: the timing of `run`
+
 import numpy as np
 import scipy.linalg
 
@@ -164,15 +166,7 @@ def locus(argv):
 
 
 def run(argv):
-    wall = cpu = float('inf')
-    for _ in range(REPS):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        w0 = time.perf_counter()
-        with open(argv[0], 'wb') as out:
-            subprocess.run(argv[1:], stdout=out, check=True)
-        wall = min(wall, time.perf_counter() - w0)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu = min(cpu, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    wall, cpu = best_run.best(argv, REPS)
     print(f'{wall:.4f} {cpu:.4f}')
 
 
