@@ -8,6 +8,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <malloc.h>
 #include <math.h>
 #include <setjmp.h>
 #include <signal.h>
@@ -119,9 +120,44 @@ static void install_signals(void)
 
 /* ------------------------------------------------------------ init, options */
 
+#define HUGE_PAGE ((uintptr_t)2 << 20)
+#define HEAP_PAD ((size_t)8 << 20)
+
+/* The malloc heap in transparent huge pages. A page fault costs 15-50 us
+ * on the virtual machines rtq is measured on (a 2 MB huge page about as
+ * much as one 4 KB page): the few hundred 4 KB pages a tool touches on its
+ * heap (FFTW's planner, the stream and block buffers) were 5-15 ms of a
+ * 50 ms process. The heap grows by HEAP_PAD at a time, blocks up to 2 MB
+ * come from it (not from mmap, whose fresh pages fault again), freed memory
+ * stays for reuse, and the 2 MB-aligned part of the first extension is
+ * advised for huge pages (THP "madvise" mode); the stretch below the first
+ * aligned address is taken by a block that is never touched, so that the
+ * next blocks start in huge pages. Only advice: nothing changes when the
+ * heap is not contiguous, THP is off, or a call fails. */
+static void *heap_stretch;       /* kept for the life of the process */
+
+static void huge_heap(void)
+{
+#if defined(__linux__) && defined(M_TOP_PAD) && defined(MADV_HUGEPAGE)
+    mallopt(M_MMAP_THRESHOLD, 2 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    mallopt(M_TOP_PAD, (int)HEAP_PAD);
+    char *p = malloc(256 << 10);         /* extends the heap by HEAP_PAD more */
+    void *end = sbrk(0);
+    uintptr_t a = ((uintptr_t)p + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    uintptr_t b = (uintptr_t)end & ~(HUGE_PAGE - 1);
+    free(p);
+    if (!p || end == (void *)-1 || b <= a || (uintptr_t)end - (uintptr_t)p > 2 * HEAP_PAD
+        || madvise((void *)a, b - a, MADV_HUGEPAGE) != 0)
+        return;
+    heap_stretch = malloc(a - (uintptr_t)p - 64);     /* below a: never touched */
+#endif
+}
+
 void rtq_cli_init(rtq_cli *cli, const char *name, const char *doc,
                   int argc, char **argv)
 {
+    huge_heap();
     memset(cli, 0, sizeof *cli);
     cli->name = name;
     cli->doc = doc;
