@@ -25,13 +25,18 @@
  * off-diagonal entries is left alone. */
 void rtq_hqr_balance(double *A, size_t n);
 
-/* Reduce A (n x n, column-major) in place to upper Hessenberg form by the
- * similarity of n - 2 Householder reflectors [Golub and Van Loan,
- * Algorithm 7.4.2; the reflectors as LAPACK's dlarfg, the order of
- * LAPACK's dgehd2: each from the right, then from the left]. Entries below
- * the subdiagonal become 0; the transformation is not kept (eigenvalues
- * only). w: n doubles of workspace. */
-void rtq_hqr_hessenberg(double *A, size_t n, double *w);
+/* Reduce A (n x n, column-major) in place to upper Hessenberg form H =
+ * Q^T A Q by Householder reflectors [Golub & Van Loan, 4th ed., Algorithm
+ * 7.4.2; the reflector as LAPACK's dlarfg, applied from the right, then
+ * the left, as dgehd2]. Entries below the subdiagonal become 0; Q is not
+ * kept (eigenvalues only). work: n doubles. Written out (not dgehrd)
+ * because at the orders of a vehicle block (tens of states) dgehrd runs
+ * the unblocked dgehd2, whose dgemv/dger calls are only as fast as the
+ * BLAS they are linked with: with the reference BLAS, a third of the root
+ * locus. Four columns per pass over the rows, dot products in four
+ * partial sums: 1.5x the plain loops; the same bits from every clone
+ * (nothing reassociated: the partial sums are fixed in the source). */
+void rtq_hqr_hessenberg(double *A, size_t n, double *work);
 
 /* Eigenvalues of the upper Hessenberg matrix H (n x n, column-major; the
  * entries below the first subdiagonal are ignored and overwritten) by the
@@ -40,8 +45,17 @@ void rtq_hqr_hessenberg(double *A, size_t n, double *w);
  * 4th ed. 2013, Algorithms 7.5.1 and 7.5.2; deflation test of M. Ahues,
  * F. Tisseur, LAPACK Working Note 122 (1997); exceptional shifts after 10
  * and 20 iterations without deflation]. A complex pair is stored with the
- * positive imaginary part first. Returns 0, or -1 if an eigenvalue did not
- * converge in 30 n iterations (the caller then falls back to LAPACK). */
-int rtq_hqr_eigenvalues(double *H, size_t n, double *wr, double *wi);
+ * positive imaginary part first. work: 3 n doubles. Returns 0, or -1 if an
+ * eigenvalue did not converge in 30 n iterations (the caller then falls
+ * back to LAPACK). */
+int rtq_hqr_eigenvalues(double *H, size_t n, double *wr, double *wi, double *work);
+
+/* The scans of a state matrix before its blocks are solved, here for the
+ * -O3 vectorisation of this file (branch-free loops over N^2 entries):
+ * rtq_hqr_max_abs sets *amax = max |a_i| of a[0 .. count-1] and returns
+ * 1, or 0 if an entry is NaN or infinite; rtq_hqr_pattern stores a_i != 0
+ * in pat[i] and returns 1 if pat held that pattern already. */
+int rtq_hqr_max_abs(const double *a, size_t count, double *amax);
+int rtq_hqr_pattern(const double *a, size_t count, unsigned char *pat);
 
 #endif
