@@ -21,6 +21,13 @@
 #include <complex.h>
 #include <stddef.h>
 
+/* C11's CMPLX (x + iy, without the arithmetic of x + I*y, which is wrong
+ * for an infinite y). glibc's <complex.h> defines it for GCC only; clang
+ * (the fuzz build) has the same builtin. */
+#ifndef CMPLX
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
+
 typedef struct {
     size_t n;
     double *T;      /* n x n, column-major, quasi-upper-triangular */
