@@ -1,6 +1,6 @@
 /* rtq_test_sim.h — helpers shared by the simulator's unit tests
- * (test_sim*.c): a model from JSON text, a column by name, the mismatch
- * of the analytic and the difference-quotient Jacobian. */
+ * (test_sim*.c): a model from JSON text, a started run, a column by name,
+ * the mismatch of the analytic and the difference-quotient Jacobian. */
 #ifndef RTQ_TEST_SIM_H
 #define RTQ_TEST_SIM_H
 
@@ -14,6 +14,24 @@
 #include "rtq_sim.h"
 #include "rtq_test_vehicle.h"
 #include "rtq_vehicle.h"
+
+/* A run of v with p, its track rows (nrows x 5; NULL for none) pushed,
+ * started from q0, qd0 (rest start) or the equilibrium (q0 NULL); NULL,
+ * with the library's message on stderr, on failure. */
+static inline rtq_sim *started_run(const rtq_vehicle *v, const rtq_sim_params *p,
+                                   const double *rows, size_t nrows, const double *q0,
+                                   const double *qd0)
+{
+    rtq_sim *s = NULL;
+    if (rtq_sim_alloc(v, p, &s) != RTQ_SUCCESS ||
+        (rows && rtq_sim_push_track(s, rows, nrows) != RTQ_SUCCESS) ||
+        (q0 && rtq_sim_set_initial(s, q0, qd0) != RTQ_SUCCESS) || rtq_sim_start(s) != RTQ_SUCCESS) {
+        fprintf(stderr, "sim: %s\n", rtq_error_message());
+        rtq_sim_free(s);
+        return NULL;
+    }
+    return s;
+}
 
 /* The output column of that name, or -1. */
 static inline long column(const rtq_sim *s, const char *name)

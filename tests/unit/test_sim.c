@@ -27,14 +27,7 @@ static rtq_sim *free_run(const rtq_vehicle *v, double rtol, double atol, const d
     rtq_sim_params p;
     rtq_sim_params_default(&p);
     p.speed = 20, p.track = 0, p.rtol = rtol, p.atol = atol, p.hmax = 0.01;
-    rtq_sim *s = NULL;
-    if (rtq_sim_alloc(v, &p, &s) || (q0 && rtq_sim_set_initial(s, q0, qd0)) ||
-        rtq_sim_start(s)) {
-        fprintf(stderr, "sim: %s\n", rtq_error_message());
-        rtq_sim_free(s);
-        return NULL;
-    }
-    return s;
+    return started_run(v, &p, NULL, 0, q0, qd0);
 }
 
 /* ------------------------------------------------------------ static loads */
@@ -624,19 +617,14 @@ static rtq_sim *run_on_sine(const rtq_vehicle *v, const rtq_sim_track *flex, con
     rtq_sim_params p;
     rtq_sim_params_default(&p);
     p.speed = 30, p.flexible = flex, p.x0 = 0;
-    rtq_sim *s = NULL;
     double row[256];
-    int ok = rows && rtq_sim_alloc(v, &p, &s) == RTQ_SUCCESS &&
-             rtq_sim_push_track(s, rows, nrows) == RTQ_SUCCESS &&
-             (!q0 || rtq_sim_set_initial(s, q0, qd0) == RTQ_SUCCESS) &&
-             rtq_sim_start(s) == RTQ_SUCCESS && rtq_sim_ncolumns(s) <= 256 &&
-             rtq_sim_output(s, t_end, row) == RTQ_SUCCESS;
-    if (!ok) {
+    rtq_sim *s = rows ? started_run(v, &p, rows, nrows, q0, qd0) : NULL;
+    free(rows);
+    if (s && (rtq_sim_ncolumns(s) > 256 || rtq_sim_output(s, t_end, row) != RTQ_SUCCESS)) {
         fprintf(stderr, "sim: %s\n", rtq_error_message());
         rtq_sim_free(s);
         s = NULL;
     }
-    free(rows);
     return s;
 }
 
@@ -729,9 +717,8 @@ static int dip_run(const rtq_sim_track *t, double alpha, double span, double dt,
     rtq_sim_params_default(&p);
     p.speed = 30, p.x0 = 2 - 10.78, p.flexible = t, p.rtol = 1e-7, p.atol = 1e-10;
     p.hmax = 1e-3;
-    rtq_sim *s = NULL;
-    int ok = v && rows && rtq_sim_alloc(v, &p, &s) == RTQ_SUCCESS &&
-             rtq_sim_push_track(s, rows, n) == RTQ_SUCCESS && rtq_sim_start(s) == RTQ_SUCCESS;
+    rtq_sim *s = v && rows ? started_run(v, &p, rows, n, NULL, NULL) : NULL;
+    int ok = s != NULL;
     long cl = ok ? column(s, "w1l.Q") : -1, cr = ok ? column(s, "w1r.Q") : -1;
     long cz = ok ? column(s, "w1.zr") : -1;
     double tj = (17.0 - 2.0) / 30, Q0 = 0, z0 = 0;

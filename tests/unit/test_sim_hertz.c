@@ -70,14 +70,7 @@ static rtq_sim *dip_run(const rtq_vehicle *v, double depth, double length)
     rtq_sim_params_default(&p);
     p.speed = SPEED, p.x0 = 0, p.hertz_gh = G_H, p.rtol = 1e-9, p.atol = 1e-13;
     p.hmax = 1e-4;
-    rtq_sim *s = NULL;
-    int ok = rows && rtq_sim_alloc(v, &p, &s) == RTQ_SUCCESS &&
-             rtq_sim_push_track(s, rows, n) == RTQ_SUCCESS && rtq_sim_start(s) == RTQ_SUCCESS;
-    if (!ok) {
-        fprintf(stderr, "sim: %s\n", rtq_error_message());
-        rtq_sim_free(s);
-        s = NULL;
-    }
+    rtq_sim *s = rows ? started_run(v, &p, rows, n, NULL, NULL) : NULL;
     free(rows);
     return s;
 }
